@@ -20,14 +20,16 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from ..errors import ReportError
+from ..side import SIDES, Side
 
 __all__ = [
+    "CENTER",
     "GAITS",
     "JOINT_COLUMN_PREFIXES",
+    "JOINT_SIDES",
     "PHASE_LABELS",
     "REQUIRED_LOG_COLUMNS",
     "REQUIRED_SUMMARY_KEYS",
-    "SIDES",
     "JointInfo",
     "RunData",
 ]
@@ -37,8 +39,11 @@ FloatArray = NDArray[np.float64]
 GAITS = ("run", "walk")
 """Valid values of the summary's ``gait``."""
 
-SIDES = ("left", "right", "center")
-"""Valid sides of a joint; ``center`` for joints on the body's mid-plane (waist, neck)."""
+CENTER = "center"
+"""Side label of a joint on the body's mid-plane (waist, neck)."""
+
+JOINT_SIDES = (*(side.value for side in SIDES), CENTER)
+"""Valid side labels of a joint: each :class:`~runpattern.side.Side`'s value, then ``center``."""
 
 PHASE_LABELS = ("flight", "right_support", "left_support", "double_support")
 """Valid values of the log's ``phase`` column (the names of :class:`runpattern.pattern.Phase`)."""
@@ -64,7 +69,12 @@ REQUIRED_SUMMARY_KEYS = (
 )
 """Summary keys the analysis and the report read."""
 
-_SIDE_PREFIXES = {"l_": "left", "left_": "left", "r_": "right", "right_": "right"}
+_SIDE_PREFIXES = {
+    "l_": Side.LEFT.value,
+    "left_": Side.LEFT.value,
+    "r_": Side.RIGHT.value,
+    "right_": Side.RIGHT.value,
+}
 
 
 @dataclass(frozen=True)
@@ -239,10 +249,10 @@ def _joint_info(joint: str, entry: object, name: str) -> JointInfo:
             f"{name} summary.json: joint_roles[{joint!r}] = {entry!r}; expected "
             "{'role': ..., 'side': ...}, [role, side] or a role string"
         )
-    if side not in SIDES:
+    if side not in JOINT_SIDES:
         raise ReportError(
             f"{name} summary.json: joint_roles[{joint!r}] side = {side!r}; "
-            f"valid choices: {', '.join(SIDES)}"
+            f"valid choices: {', '.join(JOINT_SIDES)}"
         )
     return JointInfo(name=joint, role=role, side=side)
 
@@ -252,7 +262,7 @@ def _side_from_name(joint: str) -> str:
     for prefix, side in _SIDE_PREFIXES.items():
         if joint.startswith(prefix):
             return side
-    return "center"
+    return CENTER
 
 
 def _check_log(log: pd.DataFrame, joints: tuple[JointInfo, ...], name: str) -> None:

@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from ..analysis.run_data import PHASE_LABELS, JointInfo, RunData
 from ..analysis.window import StatsWindow
 from ..errors import ReportError
+from ..side import Side
 from .paper import PAPER_ROLES
 from .requirements import role_label, role_order
 
@@ -125,7 +126,10 @@ def joint_figure(
     figure = _new_figure(7.0, 8.0)
     all_axes = figure.subplots(len(PAPER_ROLES), 1, sharex=True)
     for axes, role in zip(all_axes, PAPER_ROLES, strict=True):
-        for side, width in (("right", RIGHT_LINE_WIDTH), ("left", LEFT_LINE_WIDTH)):
+        for side, width in (
+            (Side.RIGHT.value, RIGHT_LINE_WIDTH),
+            (Side.LEFT.value, LEFT_LINE_WIDTH),
+        ):
             joint = _required_joint(run, role, side)
             values = run.column(prefix, joint)[shown]
             axes.plot(run.time_s[shown], values, "k-", linewidth=width, label=side)
@@ -345,7 +349,10 @@ def landing_figure(
         top.plot(t[shown], log["base_z_ref"].to_numpy(float)[shown], "k--", lw=1.0, label="planned")
         top.set_title(label)
         top.set_ylabel("vertical height [m]")
-        for side, width in (("left", LEFT_LINE_WIDTH), ("right", RIGHT_LINE_WIDTH)):
+        for side, width in (
+            (Side.LEFT.value, LEFT_LINE_WIDTH),
+            (Side.RIGHT.value, RIGHT_LINE_WIDTH),
+        ):
             measured = log[f"leg_length_{side}"].to_numpy(float)[shown]
             planned = log[f"leg_length_{side}_ref"].to_numpy(float)[shown]
             bottom.plot(t[shown], measured, "k", lw=width, label=f"{side} measured")

@@ -10,12 +10,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import pandas as pd
 
 from ..errors import ReportError
 
-__all__ = ["KEY_COLUMNS", "MovedValue", "RegressionResult", "compare_to_reference"]
+__all__ = [
+    "KEY_COLUMNS",
+    "MovedValue",
+    "RegressionResult",
+    "compare_to_reference",
+    "read_reference",
+]
 
 KEY_COLUMNS = ("joint", "side", "quantity")
 """Columns that identify a row of a requirements table."""
@@ -144,3 +151,14 @@ def _moved(key: RowKey, current: float, reference: float) -> MovedValue:
     else:
         change = (current - reference) / abs(reference)
     return MovedValue(key=key, current=current, reference=reference, relative_change=change)
+
+
+def read_reference(path: Path) -> pd.DataFrame:
+    """A stored reference requirements table (a requirements.csv).
+
+    Raises:
+        ReportError: The file does not exist.
+    """
+    if not path.is_file():
+        raise ReportError(f"--check: reference {path} not found")
+    return pd.read_csv(path)

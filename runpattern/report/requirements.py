@@ -23,7 +23,7 @@ from ..analysis.metrics import (
     JointMetrics,
     joint_metrics,
 )
-from ..analysis.run_data import SIDES, RunData
+from ..analysis.run_data import JOINT_SIDES, RunData
 from ..analysis.window import StatsWindow
 from ..errors import ReportError
 from .paper import PAPER_ROLES, TABLE2_RUNNING, TABLE4_HRP1
@@ -66,7 +66,7 @@ controller mode that produced the run's and the baseline's numbers)."""
 ROLE_LABELS = {"hip_pitch": "crotch"}
 """Role names that the table prints as the paper does; every other role prints as itself."""
 
-_SIDE_ORDER = (*SIDES, MAX_SIDE)
+_SIDE_ORDER = (*JOINT_SIDES, MAX_SIDE)
 
 
 def role_label(role: str) -> str:
@@ -135,7 +135,7 @@ def requirements_table(
     fallen = run.fell or baseline.fell
     rows: list[dict[str, object]] = []
     for role in role_order([role for role, _ in ours]):
-        sides = [side for side in SIDES if (role, side) in ours]
+        sides = [side for side in JOINT_SIDES if (role, side) in ours]
         for side in sides:
             rows += _rows(ours[role, side].joint, role, side, [ours[role, side]], base, fallen)
         members = [ours[role, side] for side in sides]

@@ -136,3 +136,13 @@ def test_landing_figure_needs_the_leg_lengths() -> None:
 
     with pytest.raises(ReportError, match="leg_length_left"):
         landing_figure({"x": _hop_log(0.02).drop(columns=["leg_length_left"])})
+
+
+def test_figure8_png_is_the_landing_figure_rendered() -> None:
+    from runpattern.outputs import png_bytes
+    from runpattern.report import figure8_png
+
+    logs = {"with": _hop_log(0.02), "without": _hop_log(0.05)}
+    png = figure8_png(logs)
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    assert png == png_bytes(landing_figure(logs))  # same figure, same bytes
