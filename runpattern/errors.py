@@ -10,6 +10,7 @@ from __future__ import annotations
 
 __all__ = [
     "KinematicsError",
+    "ParameterError",
     "PatternError",
     "ReachError",
     "ReportError",
@@ -41,6 +42,32 @@ class SpecError(RunpatternError):
 
 class PatternError(RunpatternError):
     """The requested pattern cannot be generated (unstable gain, unreachable offset, ...)."""
+
+
+class ParameterError(PatternError):
+    """A pattern parameter is out of range or breaks a condition between parameters.
+
+    The pattern stage names its own parameters (the dataclass field, e.g.
+    ``flight_time_s``), never a spec key; the spec layer translates it into the
+    key the user wrote (:class:`SpecError`).
+
+    Attributes:
+        parameter: The offending parameter's field name; several joined by ``/``
+            when a condition involves several (``speed_gain_m_per_m_s/step_eigenvalue``).
+        value: The offending value, in the parameter's own unit.
+        reason: What is wrong, without the name or the value.
+    """
+
+    def __init__(self, parameter: str, value: object, reason: str) -> None:
+        self.parameter = parameter
+        self.value = value
+        self.reason = reason
+        super().__init__(f"{parameter} = {value!r}: {reason}")
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        """Each parameter the error names, in order."""
+        return tuple(self.parameter.split("/"))
 
 
 class RobotDescriptionError(RunpatternError):

@@ -1,9 +1,11 @@
-"""Atomic output writing for the command layer (the library itself writes nothing).
+"""Output folders rendered in memory, and their atomic writing (the library writes nothing else).
 
-Every output is rendered in memory first, then each file is written to a
-temporary name in the destination folder and moved into place with
-:func:`os.replace`, so a reader never sees a half-written file and a failure
-before the write leaves nothing behind.
+Every output is rendered in memory first (:func:`csv_bytes`, :func:`png_bytes`;
+the files of a solved pattern, :func:`pattern_files`, and of a run directory,
+:func:`run_files`), then each file is written to a temporary name in the
+destination folder and moved into place with :func:`os.replace`, so a reader
+never sees a half-written file and a failure before the write leaves nothing
+behind.
 """
 
 from __future__ import annotations
@@ -12,13 +14,30 @@ import io
 import json
 import os
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
 from matplotlib.figure import Figure
 
-__all__ = ["csv_bytes", "json_bytes", "png_bytes", "write_atomically"]
+if TYPE_CHECKING:
+    from .kinematics.whole_body import JointTrajectory
+    from .pattern.gaits import GaitSolution
+    from .sim.loop import SimulationResult
+
+__all__ = [
+    "SNAPSHOT_TIME_DECIMALS",
+    "csv_bytes",
+    "json_bytes",
+    "pattern_files",
+    "png_bytes",
+    "run_files",
+    "write_atomically",
+]
+
+#: Decimals [s] to which snapshot times are matched to the frame and GIF times (1 µs).
+SNAPSHOT_TIME_DECIMALS = 6
 
 #: Resolution of saved figures, in [dots per inch].
 FIGURE_DPI = 110
@@ -39,6 +58,74 @@ def png_bytes(figure: Figure) -> bytes:
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=FIGURE_DPI, metadata={"Software": None})
     return buffer.getvalue()
+
+
+def pattern_files(
+    solution: GaitSolution, title: str, joints: JointTrajectory | None = None
+) -> dict[str, bytes]:
+    """The files of ``runpattern solve --out``: pattern.csv, solution.json, pattern.png.
+
+    Args:
+        solution: The solved gait.
+        title: Title of the figure (the spec's path).
+        joints: The pattern's joint references, written as joints.csv when given.
+    """
+    from .pattern.plot import pattern_figure, walking_figure
+    from .pattern.table import PATTERN_CSV_FLOAT_FORMAT, pattern_frame
+    from .pattern.trajectory import GaitKind
+
+    pattern = solution.pattern
+    if pattern.kind is GaitKind.WALK:
+        figure = walking_figure(pattern, title=title)
+    else:
+        figure = pattern_figure(pattern, solution.gravity_m_s2, title=title)
+    files = {
+        "pattern.csv": csv_bytes(pattern_frame(pattern), PATTERN_CSV_FLOAT_FORMAT),
+        "solution.json": json_bytes(solution.summary),
+        "pattern.png": png_bytes(figure),
+    }
+    if joints is not None:
+        from .kinematics.table import JOINTS_CSV_FLOAT_FORMAT, joints_frame
+
+        files["joints.csv"] = csv_bytes(joints_frame(joints), JOINTS_CSV_FLOAT_FORMAT)
+    return files
+
+
+def run_files(
+    result: SimulationResult,
+    summary: Mapping[str, object],
+    frame_times_s: Collection[float],
+    gif_times_s: Collection[float],
+) -> dict[str, bytes]:
+    """The files of a run directory: log.csv, summary.json, frames/*.png, run.gif.
+
+    Args:
+        result: The simulation's result, its snapshots included.
+        summary: The summary.json document.
+        frame_times_s: Times in [s] of the snapshots saved as PNG frames (Fig. 11).
+        gif_times_s: Times in [s] of the snapshots of the animated GIF.
+    """
+    import numpy as np
+
+    from .sim.pipeline import GIF_FRAME_MS
+    from .sim.recorder import LOG_FLOAT_FORMAT
+    from .sim.snapshots import animated_gif
+    from .sim.snapshots import png_bytes as snapshot_png_bytes
+
+    files = {
+        "log.csv": csv_bytes(result.log, LOG_FLOAT_FORMAT),
+        "summary.json": json_bytes(summary),
+    }
+    frame_times, gif_times = (
+        set(np.round(list(times), SNAPSHOT_TIME_DECIMALS)) for times in (frame_times_s, gif_times_s)
+    )
+    frames = [s for s in result.snapshots if round(s.time_s, SNAPSHOT_TIME_DECIMALS) in frame_times]
+    gif = [s for s in result.snapshots if round(s.time_s, SNAPSHOT_TIME_DECIMALS) in gif_times]
+    for k, snapshot in enumerate(frames):
+        files[f"frames/frame_{k:02d}_t{snapshot.time_s:07.3f}s.png"] = snapshot_png_bytes(snapshot)
+    if gif:
+        files["run.gif"] = animated_gif(gif, GIF_FRAME_MS)
+    return files
 
 
 _DEFAULT_FILE_MODE = 0o666

@@ -7,6 +7,15 @@ conditions (exactly one of speed_gain / step_eigenvalue, a stable gain, a
 reachable touchdown offset) are checked by the problem object the spec builds
 (:meth:`~runpattern.pattern.running.RunningProblem.check_constraints`).
 
+This module is the one configuration boundary: only here do YAML keys meet
+library parameters. Each gait's spec builds its typed problem and holds the one
+mapping from the problem's parameter names to spec keys (``PARAMETER_KEYS``);
+:func:`parameter_errors_as_spec_errors` turns the pattern stage's
+:class:`~runpattern.errors.ParameterError` (``flight_time_s = 1e-09: ...``) into
+the :class:`~runpattern.errors.SpecError` the user reads
+(``gait.flight_time = 1e-09: ...``), for both gaits. ``KEY=VALUE`` overrides of
+a spec document (``--set``, sweeps) are applied here too.
+
 Example (the paper's Table 1)::
 
     gravity: 9.81            # [m/s^2], optional
@@ -24,18 +33,45 @@ Example (the paper's Table 1)::
 
 from __future__ import annotations
 
+import contextlib
+import copy
 import math
 import re
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from .errors import SpecError
+from .errors import ParameterError, SpecError
+from .pattern.footsteps import (
+    DEFAULT_DOUBLE_SUPPORT_RATIO,
+    DEFAULT_SPEED_M_S,
+    DEFAULT_STAND_TIME_S,
+    DEFAULT_STEP_PERIOD_S,
+    DEFAULT_STEP_WIDTH_M,
+)
+from .pattern.gaits import GaitSolution, solve_problem
 from .pattern.horizontal import FootPlacementLaw
-from .pattern.running import RunningProblem
-from .pattern.walking import WalkingParameters
+from .pattern.running import (
+    DEFAULT_ARM_SWING_GAIN,
+    DEFAULT_GRAVITY_M_S2,
+    DEFAULT_HOLD_STEPS,
+    DEFAULT_LATERAL_STEP_EIGENVALUE,
+    DEFAULT_RAMP_STEPS,
+    DEFAULT_SAMPLE_PERIOD_S,
+    DEFAULT_START_TIME_S,
+    DEFAULT_SWING_HEIGHT_M,
+    RunningProblem,
+)
+from .pattern.walking import (
+    DEFAULT_PREVIEW_WINDOW_S,
+    DEFAULT_WEIGHT_JERK,
+    DEFAULT_WEIGHT_ZMP_ERROR,
+    WalkingParameters,
+)
+from .pattern.walking import DEFAULT_SWING_HEIGHT_M as DEFAULT_WALK_SWING_HEIGHT_M
 
 __all__ = [
     "GainSpec",
@@ -47,14 +83,35 @@ __all__ = [
     "WalkGaitSpec",
     "WalkSpec",
     "load_spec",
+    "parameter_errors_as_spec_errors",
+    "parse_override",
     "parse_spec",
     "read_spec_document",
     "read_spec_scalar",
     "resolve_robot_path",
+    "solve_gait",
+    "with_overrides",
 ]
 
-#: Gravity used when the spec gives none, in [m/s²].
-DEFAULT_GRAVITY_M_S2 = 9.81
+#: Samples per second of a pattern when the spec gives none, in [Hz].
+DEFAULT_SAMPLE_RATE_HZ = 1.0 / DEFAULT_SAMPLE_PERIOD_S
+
+
+@contextlib.contextmanager
+def parameter_errors_as_spec_errors(keys: Mapping[str, str]) -> Iterator[None]:
+    """Re-raise a pattern :class:`ParameterError` as the :class:`SpecError` of its spec key.
+
+    The one place a library parameter name becomes a spec key. The value and
+    the reason are kept (the value in the parameter's unit).
+
+    Args:
+        keys: Spec key of each parameter of the gait's problem (``PARAMETER_KEYS``).
+    """
+    try:
+        yield
+    except ParameterError as error:
+        key = "/".join(keys.get(name, name) for name in error.parameters)
+        raise SpecError(key, error.value, error.reason) from None
 
 
 class _StrictModel(BaseModel):
@@ -153,22 +210,32 @@ class RunGaitSpec(_StrictModel):
     leg_length: float = Field(gt=0.0, description="neutral leg length l0 [m]")
     speed_gain: float | None = Field(None, description="k_ẋ [m/(m/s)]")
     step_eigenvalue: float | None = Field(None, description="desired λ of eq. 22")
-    arm_swing_gain: float = Field(-0.6, description="k_arm of eq. 24")
+    arm_swing_gain: float = Field(DEFAULT_ARM_SWING_GAIN, description="k_arm of eq. 24")
     foot_placement: Literal["raibert", "neutral"] = Field(
         "raibert", description="neutral-point term of eq. 14: T_support/2 or the exact one"
     )
-    step_width: float = Field(0.2, gt=0.0, description="lateral distance between the feet [m]")
-    lateral_step_eigenvalue: float = Field(0.0, gt=-1.0, lt=1.0, description="λ_y")
-    swing_height: float = Field(0.1, gt=0.0, description="swing-foot clearance [m]")
+    step_width: float = Field(
+        DEFAULT_STEP_WIDTH_M, gt=0.0, description="lateral distance between the feet [m]"
+    )
+    lateral_step_eigenvalue: float = Field(
+        DEFAULT_LATERAL_STEP_EIGENVALUE, gt=-1.0, lt=1.0, description="λ_y"
+    )
+    swing_height: float = Field(
+        DEFAULT_SWING_HEIGHT_M, gt=0.0, description="swing-foot clearance [m]"
+    )
 
 
 class RunPatternSpec(_StrictModel):
     """``pattern:`` section of a running spec: timing and sampling."""
 
-    ramp_steps: int = Field(10, ge=1, description="steps from standstill to ẋ_d")
-    hold_steps: int = Field(40, ge=1, description="steps held at ẋ_d")
-    start_time: float = Field(0.5, gt=0.0, description="standstill-to-first-support time [s]")
-    sample_rate: float = Field(1000.0, gt=0.0, description="samples per second [Hz]")
+    ramp_steps: int = Field(DEFAULT_RAMP_STEPS, ge=1, description="steps from standstill to ẋ_d")
+    hold_steps: int = Field(DEFAULT_HOLD_STEPS, ge=1, description="steps held at ẋ_d")
+    start_time: float = Field(
+        DEFAULT_START_TIME_S, gt=0.0, description="standstill-to-first-support time [s]"
+    )
+    sample_rate: float = Field(
+        DEFAULT_SAMPLE_RATE_HZ, gt=0.0, description="samples per second [Hz]"
+    )
 
 
 class RunSpec(_StrictModel):
@@ -180,10 +247,55 @@ class RunSpec(_StrictModel):
     gait: RunGaitSpec
     pattern: RunPatternSpec = RunPatternSpec()
 
+    #: Spec key of every RunningProblem parameter, so that errors name what the user wrote.
+    PARAMETER_KEYS: ClassVar[Mapping[str, str]] = {
+        "speed_m_s": "gait.speed",
+        "support_time_s": "gait.support_time",
+        "flight_time_s": "gait.flight_time",
+        "leg_length_m": "gait.leg_length",
+        "gravity_m_s2": "gravity",
+        "speed_gain_m_per_m_s": "gait.speed_gain",
+        "step_eigenvalue": "gait.step_eigenvalue",
+        "arm_swing_gain": "gait.arm_swing_gain",
+        "foot_placement": "gait.foot_placement",
+        "step_width_m": "gait.step_width",
+        "lateral_step_eigenvalue": "gait.lateral_step_eigenvalue",
+        "swing_height_m": "gait.swing_height",
+        "ramp_steps": "pattern.ramp_steps",
+        "hold_steps": "pattern.hold_steps",
+        "start_time_s": "pattern.start_time",
+        "sample_period_s": "pattern.sample_rate",
+    }
+
     @property
     def kind(self) -> str:
         """Gait kind, ``run``."""
         return self.gait.kind
+
+    def check(self, height_offset_m: float = 0.0) -> None:
+        """Check the cross-field conditions (gain choice, stability, reach) before any work.
+
+        Args:
+            height_offset_m: Unused by a run (its pattern stores the pendulum
+                coordinate); accepted so that every gait spec checks alike.
+
+        Raises:
+            SpecError: Naming the spec key and the value of the first violation.
+        """
+        with parameter_errors_as_spec_errors(self.PARAMETER_KEYS):
+            self.running_problem().check_constraints()
+
+    def solve_gait(self, height_offset_m: float = 0.0) -> GaitSolution:
+        """Solve the running problem and sample its pattern.
+
+        Args:
+            height_offset_m: Unused by a run (see :meth:`check`).
+
+        Raises:
+            SpecError: Naming the spec key and the value of the first violation.
+        """
+        with parameter_errors_as_spec_errors(self.PARAMETER_KEYS):
+            return solve_problem(self.running_problem())
 
     def running_problem(self) -> RunningProblem:
         """The running problem this spec asks for (not yet checked)."""
@@ -212,29 +324,43 @@ class WalkGaitSpec(_StrictModel):
     """``gait:`` section of a walking spec (ZMP preview control, Kajita et al. 2003)."""
 
     kind: Literal["walk"]
-    speed: float = Field(0.5, ge=0.0, description="walking speed [m/s]")
-    step_period: float = Field(0.6, gt=0.0, description="one step, double + single support [s]")
-    double_support_ratio: float = Field(0.2, gt=0.0, lt=1.0, description="share of a step")
-    step_width: float = Field(0.2, gt=0.0, description="lateral distance between the feet [m]")
-    swing_height: float = Field(0.05, gt=0.0, description="swing-foot clearance [m]")
+    speed: float = Field(DEFAULT_SPEED_M_S, ge=0.0, description="walking speed [m/s]")
+    step_period: float = Field(
+        DEFAULT_STEP_PERIOD_S, gt=0.0, description="one step, double + single support [s]"
+    )
+    double_support_ratio: float = Field(
+        DEFAULT_DOUBLE_SUPPORT_RATIO, gt=0.0, lt=1.0, description="share of a step"
+    )
+    step_width: float = Field(
+        DEFAULT_STEP_WIDTH_M, gt=0.0, description="lateral distance between the feet [m]"
+    )
+    swing_height: float = Field(
+        DEFAULT_WALK_SWING_HEIGHT_M, gt=0.0, description="swing-foot clearance [m]"
+    )
+    # The reproduction's baseline walk: 24 steps (the library's own default is shorter).
     steps: int = Field(24, ge=2, description="number of steps, first and last half steps included")
     com_height: float = Field(gt=0.0, description="cart-table height = whole-body CoM height [m]")
-    arm_swing_gain: float = Field(-0.6, description="k_arm of eq. 24")
+    arm_swing_gain: float = Field(DEFAULT_ARM_SWING_GAIN, description="k_arm of eq. 24")
 
 
 class PreviewSpec(_StrictModel):
     """``preview:`` section of a walking spec."""
 
-    window: float = Field(1.6, gt=0.0, description="preview horizon [s]")
-    weight_zmp_error: float = Field(1.0, gt=0.0, description="Qe [1/m^2]")
-    weight_jerk: float = Field(1e-6, gt=0.0, description="R [s^6/m^2]")
+    window: float = Field(DEFAULT_PREVIEW_WINDOW_S, gt=0.0, description="preview horizon [s]")
+    weight_zmp_error: float = Field(DEFAULT_WEIGHT_ZMP_ERROR, gt=0.0, description="Qe [1/m^2]")
+    weight_jerk: float = Field(DEFAULT_WEIGHT_JERK, gt=0.0, description="R [s^6/m^2]")
 
 
 class WalkPatternSpec(_StrictModel):
     """``pattern:`` section of a walking spec."""
 
-    start_time: float = Field(2.0, gt=0.0, description="standing before and after [s]")
-    sample_rate: float = Field(1000.0, gt=0.0, description="samples per second [Hz]")
+    start_time: float = Field(
+        DEFAULT_STAND_TIME_S, gt=0.0, description="standing before and after [s]"
+    )
+    # Finer than the library's 5 ms: the simulation steps at 1 ms on the pattern's grid.
+    sample_rate: float = Field(
+        DEFAULT_SAMPLE_RATE_HZ, gt=0.0, description="samples per second [Hz]"
+    )
 
 
 class WalkSpec(_StrictModel):
@@ -248,7 +374,7 @@ class WalkSpec(_StrictModel):
     pattern: WalkPatternSpec = WalkPatternSpec()
 
     #: Spec key of each WalkingParameters field, so that errors name what the user wrote.
-    SPEC_KEYS: ClassVar[dict[str, str]] = {
+    PARAMETER_KEYS: ClassVar[Mapping[str, str]] = {
         "speed_m_s": "gait.speed",
         "step_period_s": "gait.step_period",
         "double_support_ratio": "gait.double_support_ratio",
@@ -271,11 +397,38 @@ class WalkSpec(_StrictModel):
         """Gait kind, ``walk``."""
         return self.gait.kind
 
+    def check(self, height_offset_m: float = 0.0) -> None:
+        """Check every walking parameter before any work.
+
+        Args:
+            height_offset_m: Robot CoM height minus the pattern's mass height in [m].
+
+        Raises:
+            SpecError: Naming the spec key and the value of the first violation.
+        """
+        self.walking_parameters(height_offset_m)
+
+    def solve_gait(self, height_offset_m: float = 0.0) -> GaitSolution:
+        """Solve the walk by ZMP preview control and sample its pattern.
+
+        Args:
+            height_offset_m: Robot CoM height minus the pattern's mass height in [m].
+
+        Raises:
+            SpecError: Naming the spec key and the value of the first violation.
+        """
+        params = self.walking_parameters(height_offset_m)
+        with parameter_errors_as_spec_errors(self.PARAMETER_KEYS):
+            return solve_problem(params)
+
     def walking_parameters(self, height_offset_m: float = 0.0) -> WalkingParameters:
         """The walking problem, checked; errors name the spec key.
 
         Args:
             height_offset_m: Robot CoM height minus the pattern's mass height in [m].
+
+        Raises:
+            SpecError: Naming the spec key and the value of the first violation.
         """
         g, pre, pat = self.gait, self.preview, self.pattern
         params = WalkingParameters(
@@ -295,11 +448,8 @@ class WalkSpec(_StrictModel):
             arm_swing_gain=g.arm_swing_gain,
             gravity_m_s2=self.gravity,
         )
-        try:
+        with parameter_errors_as_spec_errors(self.PARAMETER_KEYS):
             params.check()
-        except SpecError as error:
-            key = self.SPEC_KEYS.get(error.field, error.field)
-            raise SpecError(key, error.value, error.reason) from None
         return params
 
 
@@ -307,6 +457,21 @@ class WalkSpec(_StrictModel):
 SPEC_KINDS: dict[str, type[RunSpec] | type[WalkSpec]] = {"run": RunSpec, "walk": WalkSpec}
 
 GaitSpec = RunSpec | WalkSpec
+
+
+def solve_gait(spec: GaitSpec, height_offset_m: float = 0.0) -> GaitSolution:
+    """Solve a validated spec's gait and sample its pattern (either gait kind).
+
+    Args:
+        spec: A validated spec.
+        height_offset_m: Robot CoM height minus the pattern's mass height, in [m]
+            (walking only: the cart-table height is the robot's CoM height).
+
+    Raises:
+        SpecError: A cross-field condition fails (stability, reach, timing),
+            naming the spec key and the value.
+    """
+    return spec.solve_gait(height_offset_m)
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -367,8 +532,7 @@ def parse_spec(document: object) -> GaitSpec:
     Raises:
         SpecError: Naming the first offending key and its value.
     """
-    if not isinstance(document, dict):
-        raise SpecError("<spec>", type(document).__name__, "the spec must be a YAML mapping")
+    document = _require_mapping(document)
     gait = document.get("gait")
     kind = gait.get("kind", "run") if isinstance(gait, dict) else "run"
     model = SPEC_KINDS.get(kind) if isinstance(kind, str) else None
@@ -402,22 +566,34 @@ def resolve_robot_path(spec: GaitSpec, spec_path: Path) -> Path | None:
     raise SpecError("robot", spec.robot, f"robot description not found (looked at {looked})")
 
 
-def read_spec_document(path: Path) -> object:
-    """Read a spec file as a plain YAML document (safe loader, duplicate keys refused).
+def _require_mapping(document: object) -> dict[str, Any]:
+    """The document itself if it is a mapping (what every spec is).
 
     Raises:
-        SpecError: If the file is missing or is not valid YAML.
+        SpecError: It is not a mapping.
+    """
+    if not isinstance(document, dict):
+        raise SpecError("<spec>", type(document).__name__, "the spec must be a YAML mapping")
+    return document
+
+
+def read_spec_document(path: Path) -> dict[str, Any]:
+    """Read a spec file as a plain YAML mapping (safe loader, duplicate keys refused).
+
+    Raises:
+        SpecError: If the file is missing, is not valid YAML, or is not a mapping.
     """
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise SpecError("<spec>", str(path), f"cannot read the file: {error.strerror}") from None
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader subclass
+        document = yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader subclass
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else "unknown line"
         raise SpecError("<spec>", str(path), f"not valid YAML ({where})") from None
+    return _require_mapping(document)
 
 
 def read_spec_scalar(text: str) -> object:
@@ -435,10 +611,50 @@ def read_spec_scalar(text: str) -> object:
     return value
 
 
-def load_spec(path: Path) -> GaitSpec:
-    """Read and validate a spec file with a safe YAML loader.
+def parse_override(text: str) -> tuple[str, object]:
+    """``sim.friction=0.7`` → ("sim.friction", 0.7), the value read as the spec loader reads it.
 
     Raises:
-        SpecError: If the file is missing, is not valid YAML, or fails validation.
+        SpecError: The text is not KEY=VALUE, or the value is not a YAML scalar.
     """
-    return parse_spec(read_spec_document(path))
+    key, sep, value = text.partition("=")
+    if not sep or not key:
+        raise SpecError("--set", text, "expected KEY=VALUE, e.g. sim.friction=0.7")
+    return key.strip(), read_spec_scalar(value.strip())
+
+
+def with_overrides(
+    document: Mapping[str, Any], overrides: Iterable[tuple[str, object]]
+) -> dict[str, Any]:
+    """A copy of a spec document with each dotted key set to its value (sections created).
+
+    Raises:
+        SpecError: A key's parent is not a section of the spec.
+    """
+    result: dict[str, Any] = copy.deepcopy(dict(document))
+    for dotted, value in overrides:
+        *parents, leaf = dotted.split(".")
+        node = result
+        for part in parents:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise SpecError(dotted, value, f"{part} is not a section of the spec")
+            node = child
+        node[leaf] = value
+    return result
+
+
+def load_spec(path: Path, overrides: Iterable[str] = ()) -> GaitSpec:
+    """Read and validate a spec file with a safe YAML loader, ``KEY=VALUE`` overrides applied.
+
+    Args:
+        path: The spec file.
+        overrides: ``KEY=VALUE`` texts (``--set``), applied before validation.
+
+    Raises:
+        SpecError: If the file is missing, is not valid YAML, an override is
+            malformed, or the result fails validation.
+    """
+    document = read_spec_document(path)
+    pairs = [parse_override(text) for text in overrides]
+    return parse_spec(with_overrides(document, pairs) if pairs else document)

@@ -4,12 +4,14 @@ A sweep is a base spec document plus a grid of overrides (dotted keys such as
 ``gait.speed``); every case is validated before any work is submitted, then
 each case is solved — and, if asked, simulated — independently, so the cases
 map onto any executor: the built-in serial map, or a Dask client's
-``map``/``gather`` (a local cluster or a remote scheduler). Each case returns
-one flat row; nothing here writes files.
+``map``/``gather`` (a local cluster or a remote scheduler); :func:`case_mapper`
+owns the Dask cluster's life cycle. Each case returns one flat row; nothing
+here writes files.
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import itertools
 import math
@@ -18,22 +20,34 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
 from .errors import RunpatternError, SpecError
-from .spec import GaitSpec, RunSpec, parse_spec
+from .spec import GaitSpec, parse_spec, read_spec_document, read_spec_scalar, with_overrides
 
 __all__ = [
+    "SWEEP_FLOAT_FORMAT",
     "CaseFunction",
     "Mapper",
     "SweepCase",
+    "SweepPlan",
+    "SweepProgress",
+    "case_mapper",
     "check_cases",
     "expand_grid",
     "import_dask_distributed",
     "parse_value",
     "parse_vary",
+    "plan_sweep",
     "run_case",
+    "run_sweep",
     "serial_map",
     "sweep_rows",
+    "sweep_table",
 ]
+
+#: Float format of sweep.csv: 6 significant digits.
+SWEEP_FLOAT_FORMAT = "%.6g"
 
 #: Summary fields a simulated case reports.
 SIM_FIELDS = (
@@ -83,17 +97,7 @@ class SweepCase:
         Raises:
             SpecError: A key's parent is not a mapping.
         """
-        result: dict[str, Any] = copy.deepcopy(dict(document))
-        for dotted, value in self.overrides:
-            *parents, leaf = dotted.split(".")
-            node = result
-            for part in parents:
-                child = node.setdefault(part, {})
-                if not isinstance(child, dict):
-                    raise SpecError(dotted, value, f"{part} is not a section of the spec")
-                node = child
-            node[leaf] = value
-        return result
+        return with_overrides(document, self.overrides)
 
 
 def parse_vary(text: str) -> tuple[str, list[object]]:
@@ -114,8 +118,6 @@ def parse_value(text: str) -> object:
     Raises:
         SpecError: The text is not a valid YAML scalar.
     """
-    from .spec import read_spec_scalar
-
     return read_spec_scalar(text)
 
 
@@ -140,10 +142,7 @@ def check_cases(document: Mapping[str, Any], cases: Iterable[SweepCase]) -> list
     for case in cases:
         try:
             spec = parse_spec(case.apply(document))
-            if isinstance(spec, RunSpec):
-                spec.running_problem().check_constraints()
-            else:
-                spec.walking_parameters()
+            spec.check()
         except SpecError as error:
             raise SpecError(
                 error.field, error.value, f"{error.reason} (case {case.label()})"
@@ -176,9 +175,7 @@ def run_case(
 
 
 def _solve_fields(spec: GaitSpec) -> dict[str, object]:
-    from .pattern.gaits import solve_gait
-
-    summary = solve_gait(spec).summary
+    summary = spec.solve_gait().summary
     return {key: summary[key] for key in SOLVE_FIELDS if key in summary}
 
 
@@ -206,6 +203,8 @@ def _simulate_fields(spec: GaitSpec, spec_path: Path) -> dict[str, object]:
 
 CaseFunction = Callable[[SweepCase], dict[str, object]]
 Mapper = Callable[[CaseFunction, Sequence[SweepCase]], list[dict[str, object]]]
+#: Called with (cases done, cases in all) as cases finish.
+SweepProgress = Callable[[float, float], None]
 
 
 def import_dask_distributed() -> Any:
@@ -243,3 +242,103 @@ def sweep_rows(
         return run_case(frozen, case, spec_path, simulate)
 
     return mapper(one, cases)
+
+
+def _no_progress(done: float, total: float) -> None:
+    """Progress callback that reports nothing."""
+
+
+def case_mapper(
+    scheduler: str | None = None,
+    workers: int = 0,
+    progress: SweepProgress = _no_progress,
+) -> Mapper:
+    """Serial map in this process, or Dask: a remote scheduler or a local cluster.
+
+    A local cluster (``workers`` processes, one thread each) is started for the
+    map and shut down after it; a remote scheduler's client is closed after it.
+
+    Args:
+        scheduler: Address of a Dask scheduler (``tcp://host:8786``), or None.
+        workers: Local Dask worker processes when no scheduler is given; 0: no Dask.
+        progress: Called with (cases done, cases in all) as cases finish.
+    """
+    if scheduler is None and workers == 0:
+
+        def serial(function: CaseFunction, cases: Sequence[SweepCase]) -> list[dict[str, object]]:
+            rows = []
+            for k, case in enumerate(cases):
+                rows.append(function(case))
+                progress(k + 1, len(cases))
+            return rows
+
+        return serial
+
+    def on_dask(function: CaseFunction, cases: Sequence[SweepCase]) -> list[dict[str, object]]:
+        distributed = import_dask_distributed()
+        with contextlib.ExitStack() as stack:
+            if scheduler is not None:
+                client = stack.enter_context(distributed.Client(scheduler))
+            else:
+                cluster = stack.enter_context(
+                    distributed.LocalCluster(n_workers=workers, threads_per_worker=1)
+                )
+                client = stack.enter_context(distributed.Client(cluster))
+            futures = client.map(function, list(cases), pure=False)
+            for done, _ in enumerate(distributed.as_completed(futures), start=1):
+                progress(done, len(cases))
+            return list(client.gather(futures))
+
+    return on_dask
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """A sweep checked before any work: the base spec document and every case.
+
+    Attributes:
+        document: The base spec document (a plain YAML mapping).
+        cases: The grid's cases, in order.
+        spec_path: Where the base spec was read from (robot paths are relative to it).
+    """
+
+    document: Mapping[str, Any]
+    cases: tuple[SweepCase, ...]
+    spec_path: Path
+
+
+def plan_sweep(spec_path: Path, varies: Sequence[str]) -> SweepPlan:
+    """Read the base spec, expand the ``KEY=V1,V2,...`` grid and check every case.
+
+    Raises:
+        SpecError: The spec, a ``--vary`` text or a case is bad (naming the case).
+    """
+    document = read_spec_document(spec_path)
+    cases = expand_grid([parse_vary(text) for text in varies])
+    check_cases(document, cases)
+    return SweepPlan(document, tuple(cases), spec_path)
+
+
+def run_sweep(
+    plan: SweepPlan,
+    simulate: bool,
+    scheduler: str | None = None,
+    workers: int = 0,
+    progress: SweepProgress = _no_progress,
+) -> list[dict[str, object]]:
+    """Every case's row, in case order: serially, on a local Dask cluster or a scheduler.
+
+    Args:
+        plan: From :func:`plan_sweep`.
+        simulate: Also simulate each case (its spec must name a robot).
+        scheduler: Dask scheduler address, or None.
+        workers: Local Dask worker processes when no scheduler is given; 0: serial.
+        progress: Called with (cases done, cases in all).
+    """
+    mapper = case_mapper(scheduler, workers, progress)
+    return sweep_rows(plan.document, plan.cases, plan.spec_path, simulate, mapper)
+
+
+def sweep_table(rows: Sequence[Mapping[str, object]]) -> pd.DataFrame:
+    """The rows as the ``sweep.csv`` table, one row per case."""
+    return pd.DataFrame(list(rows))

@@ -7,7 +7,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from runpattern.cli import app
+from runpattern.cli import app, main
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 SPEC = CONFIGS / "hrp1_run.yaml"
@@ -147,3 +147,30 @@ def test_solve_walk_writes_zmp_reference(tmp_path: Path) -> None:
     assert data["gait"] == "walk" and data["step_length_m"] == pytest.approx(0.3)
     header = (out / "pattern.csv").read_text().splitlines()[0].split(",")
     assert "zmp_x" in header and "zmp_y" in header
+
+
+def _walk_spec(tmp_path: Path, section: str, **values: object) -> Path:
+    doc = yaml.safe_load((CONFIGS / "hrp1_walk.yaml").read_text())
+    doc.pop("robot", None)
+    doc[section].update(values)
+    path = tmp_path / "walk.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+def test_a_bad_walk_exits_2_with_the_key_value_message(tmp_path: Path) -> None:
+    """A pattern-stage error (preview window shorter than a step) names the walk's spec key."""
+    spec = _walk_spec(tmp_path, "preview", window=0.3)
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["solve", str(spec), "--out", str(out)])
+    assert result.exit_code == 2
+    assert result.stderr.strip() == "error: preview.window = 0.3: must be ≥ step_period_s = 0.6 s"
+    assert not out.exists()
+
+
+def test_main_runs_a_command_from_an_argument_list(tmp_path: Path) -> None:
+    spec = _short_spec(tmp_path)
+    with pytest.raises(SystemExit) as info:
+        main(["solve", str(spec), "--out", str(tmp_path / "o"), "-q"])
+    assert info.value.code == 0
+    assert (tmp_path / "o" / "solution.json").is_file()

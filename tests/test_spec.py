@@ -1,3 +1,4 @@
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -5,8 +6,18 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from runpattern.errors import SpecError
-from runpattern.spec import load_spec, parse_spec
+from runpattern.errors import ParameterError, SpecError
+from runpattern.pattern.running import RunningProblem
+from runpattern.pattern.walking import WalkingParameters
+from runpattern.spec import (
+    RunSpec,
+    WalkSpec,
+    load_spec,
+    parameter_errors_as_spec_errors,
+    parse_override,
+    parse_spec,
+    with_overrides,
+)
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 
@@ -37,7 +48,7 @@ def test_gravity_defaults_to_9_81() -> None:
 
 def _error(doc: dict) -> SpecError:
     with pytest.raises(SpecError) as info:
-        parse_spec(doc).running_problem().check_constraints()
+        parse_spec(doc).check()
     return info.value
 
 
@@ -92,7 +103,7 @@ def test_gain_outside_stable_range(gain: float) -> None:
     doc["gait"]["speed_gain"] = gain
     error = _error(doc)
     assert error.field == "gait.speed_gain" and error.value == gain
-    assert "stable speed_gain range" in str(error)
+    assert "stable speed-gain range" in str(error)
 
 
 def test_unstable_eigenvalue() -> None:
@@ -187,12 +198,14 @@ def test_property_random_valid_specs_solve_consistently(
         },
         "pattern": {"ramp_steps": 2, "hold_steps": 2},
     }
-    problem = parse_spec(doc).running_problem()
+    spec = parse_spec(doc)
     try:
-        solution = problem.solve()
+        spec.check()
     except SpecError as error:  # only the reach check may refuse a valid-looking spec
         assert error.field == "gait.speed"
         return
+    assert isinstance(spec, RunSpec)
+    solution = spec.running_problem().solve()
     for name, residual in solution.vertical.residuals().items():
         assert abs(residual) < 1e-10, name
     assert solution.sagittal.step_eigenvalue == pytest.approx(eigenvalue, abs=1e-9)
@@ -210,3 +223,76 @@ def test_exponent_without_a_dot_is_a_number(tmp_path: Path) -> None:
     path.write_text(gait + "\nsim:\n  gains: {knee: {kp: 1e4, kv: 1E2}}\n")
     gain = load_spec(path).sim.gains["knee"]
     assert (gain.kp, gain.kv) == (1e4, 100.0)
+
+
+def _spec_field_exists(model: type, dotted: str) -> bool:
+    """Whether a dotted spec key names a field of the spec model (sections followed)."""
+    for part in dotted.split("."):
+        field = model.model_fields.get(part)  # type: ignore[attr-defined]
+        if field is None:
+            return False
+        model = field.annotation
+    return True
+
+
+@pytest.mark.parametrize(
+    ("spec_model", "parameters"), [(RunSpec, RunningProblem), (WalkSpec, WalkingParameters)]
+)
+def test_every_parameter_has_one_spec_key(spec_model: type, parameters: type) -> None:
+    keys = spec_model.PARAMETER_KEYS  # type: ignore[attr-defined]
+    assert set(keys) == {f.name for f in dataclasses.fields(parameters)}
+    for parameter, key in keys.items():
+        assert _spec_field_exists(spec_model, key), (parameter, key)
+
+
+def test_a_parameter_error_becomes_the_key_value_message() -> None:
+    with pytest.raises(SpecError) as info, parameter_errors_as_spec_errors(RunSpec.PARAMETER_KEYS):
+        raise ParameterError("flight_time_s", 1e-09, "must be a positive finite number")
+    assert str(info.value) == "gait.flight_time = 1e-09: must be a positive finite number"
+    assert (info.value.field, info.value.value) == ("gait.flight_time", 1e-09)
+
+
+def test_the_running_spec_translates_the_pattern_error() -> None:
+    doc = _table1()
+    doc["gait"]["speed_gain"] = 0.5
+    with pytest.raises(ParameterError) as library:
+        parse_spec(doc).running_problem().check_constraints()  # type: ignore[union-attr]
+    assert library.value.parameter == "speed_gain_m_per_m_s"
+    with pytest.raises(SpecError) as translated:
+        parse_spec(doc).solve_gait()
+    assert str(translated.value) == f"gait.speed_gain = 0.5: {library.value.reason}"
+    doc["gait"]["step_eigenvalue"] = 0.0
+    assert _error(doc).field == "gait.speed_gain/gait.step_eigenvalue"
+
+
+def test_the_walking_spec_translates_the_pattern_error() -> None:
+    doc = _walk()
+    doc["preview"]["window"] = 0.3
+    spec = parse_spec(doc)
+    assert isinstance(spec, WalkSpec)
+    with pytest.raises(ParameterError) as library:  # the library's default step is 0.6 s too
+        WalkingParameters(preview_window_s=0.3).check()
+    assert library.value.parameter == "preview_window_s"
+    with pytest.raises(SpecError) as translated:
+        spec.solve_gait()
+    assert str(translated.value) == f"preview.window = 0.3: {library.value.reason}"
+
+
+def test_overrides_set_dotted_keys_on_a_copy() -> None:
+    doc = _table1()
+    changed = with_overrides(doc, [parse_override("sim.friction=0.7"), ("gait.speed", 2.0)])
+    assert changed["sim"]["friction"] == 0.7 and changed["gait"]["speed"] == 2.0
+    assert doc["gait"]["speed"] == 3.3
+    with pytest.raises(SpecError, match="KEY=VALUE"):
+        parse_override("sim.friction")
+    with pytest.raises(SpecError, match="not a section"):
+        with_overrides(doc, [("gait.speed.x", 1.0)])
+
+
+def test_load_spec_applies_overrides(tmp_path: Path) -> None:
+    spec = load_spec(CONFIGS / "hrp1_run.yaml", ["gait.speed=2", "sim.friction=0.7"])
+    assert spec.gait.speed == 2 and spec.sim.friction == 0.7
+    path = tmp_path / "list.yaml"
+    path.write_text("- 1\n- 2\n")
+    with pytest.raises(SpecError, match="the spec must be a YAML mapping"):
+        load_spec(path)

@@ -8,7 +8,16 @@ from typer.testing import CliRunner
 from runpattern.cli import app
 from runpattern.errors import SpecError
 from runpattern.spec import parse_spec
-from runpattern.sweep import SweepCase, check_cases, expand_grid, parse_vary, sweep_rows
+from runpattern.sweep import (
+    SweepCase,
+    case_mapper,
+    check_cases,
+    expand_grid,
+    parse_vary,
+    plan_sweep,
+    run_sweep,
+    sweep_rows,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "configs" / "hrp1_run.yaml"
@@ -59,19 +68,38 @@ def test_rows_equal_direct_solves() -> None:
         assert row["error"] == ""
 
 
-def test_dask_gives_the_same_rows_as_serial() -> None:
-    import dask.distributed as distributed
+def test_the_cli_on_a_local_dask_cluster_writes_the_serial_table(tmp_path: Path) -> None:
+    """``--workers 2``: the command's own Dask path (cluster started and shut down by sweep)."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump(_document()))
+    args = ["sweep", str(spec), "--vary", "gait.speed=0.5,1.5,2.5", "-q"]
+    serial = runner.invoke(app, [*args, "--out", str(tmp_path / "serial")])
+    assert serial.exit_code == 0, serial.output
+    on_dask = runner.invoke(app, [*args, "--workers", "2", "--out", str(tmp_path / "dask")])
+    assert on_dask.exit_code == 0, on_dask.output
+    table = (tmp_path / "dask" / "sweep.csv").read_bytes()
+    assert table == (tmp_path / "serial" / "sweep.csv").read_bytes()
+    assert len(pd.read_csv(tmp_path / "dask" / "sweep.csv")) == 3
 
-    doc = _document()
-    cases = expand_grid([("gait.speed", [0.5, 1.5, 2.5])])
-    serial = sweep_rows(doc, cases, SPEC, simulate=False)
-    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2) as client:
 
-        def mapper(function, items):  # type: ignore[no-untyped-def]
-            return client.gather(client.map(function, list(items), pure=False))
+def test_case_mapper_reports_progress_serially() -> None:
+    seen: list[tuple[float, float]] = []
+    mapper = case_mapper(progress=lambda done, total: seen.append((done, total)))
+    cases = expand_grid([("gait.speed", [1.0, 2.0])])
+    rows = mapper(lambda case: {"case": case.label()}, cases)
+    assert rows == [{"case": "gait.speed=1.0"}, {"case": "gait.speed=2.0"}]
+    assert seen == [(1, 2), (2, 2)]
 
-        on_dask = sweep_rows(doc, cases, SPEC, simulate=False, mapper=mapper)
-    assert on_dask == serial
+
+def test_plan_sweep_checks_every_case_before_any_work(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump(_document()))
+    plan = plan_sweep(spec, ["gait.speed=1,2"])
+    assert [case.label() for case in plan.cases] == ["gait.speed=1", "gait.speed=2"]
+    rows = run_sweep(plan, simulate=False)
+    assert [row["error"] for row in rows] == ["", ""]
+    with pytest.raises(SpecError, match=r"case gait\.speed=9"):
+        plan_sweep(spec, ["gait.speed=1,9"])
 
 
 def test_sweep_command_writes_one_row_per_case(tmp_path: Path) -> None:

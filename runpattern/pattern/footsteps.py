@@ -21,13 +21,13 @@ Conventions (the choices this module makes):
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import PatternError
+from ..side import Side
 
 __all__ = [
     "DEFAULT_DOUBLE_SUPPORT_RATIO",
@@ -40,7 +40,6 @@ __all__ = [
     "MIN_N_STEPS",
     "FeetTrajectory",
     "FootstepPlan",
-    "Side",
     "feet_trajectory",
     "plan_straight_walk",
     "zmp_reference_in_world",
@@ -69,23 +68,6 @@ LIFT_BUMP_SCALE = 64.0
 EVENT_TIME_TOLERANCE_S = 1e-9
 #: Minimum number of swings: one step forward and the closing step.
 MIN_N_STEPS = 2
-
-
-class Side(enum.Enum):
-    """Which foot."""
-
-    LEFT = "left"
-    RIGHT = "right"
-
-    @property
-    def lateral_sign(self) -> float:
-        """+1 for the left foot (y to the left), −1 for the right."""
-        return 1.0 if self is Side.LEFT else -1.0
-
-    @property
-    def other(self) -> Side:
-        """The opposite foot."""
-        return Side.RIGHT if self is Side.LEFT else Side.LEFT
 
 
 @dataclass(frozen=True)

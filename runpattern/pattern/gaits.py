@@ -1,16 +1,18 @@
-"""One entry point from a validated spec to a pattern, whatever the gait kind."""
+"""One entry point from typed gait parameters to a solved pattern, whatever the gait kind."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..spec import GaitSpec, RunSpec
 from .footsteps import FootstepPlan
-from .running import RunningSolution, generate_running_pattern
+from .running import RunningProblem, RunningSolution, generate_running_pattern
 from .trajectory import Pattern
-from .walking import footstep_plan, generate_walking_pattern, zmp_tracking
+from .walking import WalkingParameters, footstep_plan, generate_walking_pattern, zmp_tracking
 
-__all__ = ["GaitSolution", "solve_gait"]
+__all__ = ["GaitProblem", "GaitSolution", "solve_problem"]
+
+#: What a gait is solved from: a running problem or the walking parameters.
+GaitProblem = RunningProblem | WalkingParameters
 
 
 @dataclass(frozen=True)
@@ -46,23 +48,24 @@ def _walking_summary(
     }
 
 
-def solve_gait(spec: GaitSpec, height_offset_m: float = 0.0) -> GaitSolution:
-    """Solve the spec's gait and sample its pattern.
+def solve_problem(problem: GaitProblem) -> GaitSolution:
+    """Solve a gait and sample its pattern.
 
     Args:
-        spec: A validated spec.
-        height_offset_m: Robot CoM height minus the pattern's mass height, in [m]
-            (walking only: the cart-table height is the robot's CoM height).
+        problem: A running problem, or walking parameters (their height offset
+            already set to the robot's CoM height minus the pattern's mass height).
 
     Raises:
-        SpecError: If a cross-field condition fails (stability, reach, timing).
+        ParameterError: A parameter is out of range or a condition between
+            parameters fails (stability, reach, timing); it names the parameter.
+        PatternError: The pattern cannot be generated for another reason.
     """
-    if isinstance(spec, RunSpec):
-        solution = spec.running_problem().solve()
+    if isinstance(problem, RunningProblem):
+        solution = problem.solve()
         summary = {"gait": "run", **solution.summary()}
-        return GaitSolution(generate_running_pattern(solution), summary, spec.gravity, solution)
-    params = spec.walking_parameters(height_offset_m)
-    pattern = generate_walking_pattern(params)
-    tracking = zmp_tracking(pattern, params)
-    summary = _walking_summary(footstep_plan(params), tracking.max_error_m, tracking.rms_error_m)
-    return GaitSolution(pattern, summary, spec.gravity)
+        pattern = generate_running_pattern(solution)
+        return GaitSolution(pattern, summary, problem.gravity_m_s2, solution)
+    pattern = generate_walking_pattern(problem)
+    tracking = zmp_tracking(pattern, problem)
+    summary = _walking_summary(footstep_plan(problem), tracking.max_error_m, tracking.rms_error_m)
+    return GaitSolution(pattern, summary, problem.gravity_m_s2)

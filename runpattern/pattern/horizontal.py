@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
+from ..side import Side
 from .vertical import VerticalSolution
 
 __all__ = [
@@ -259,16 +260,16 @@ class LateralOrbit:
         """λ_y = −1 − k_y·Φ21 of the lateral step map (mirrored coordinates)."""
         return float(-1.0 - self.gain_m_per_m_s * self.transition_matrix[1, 0])
 
-    def placement_m(self, takeoff_speed_m_s: float, landing_side: int) -> float:
+    def placement_m(self, takeoff_speed_m_s: float, landing_side: Side) -> float:
         """Next lateral touchdown offset y_i' (mass relative to the foot) in [m].
 
         Args:
             takeoff_speed_m_s: ẏ_f in [m/s].
-            landing_side: +1 when the next foot is the left one, −1 for the right.
+            landing_side: The foot that lands next.
         """
         phi21, phi22 = self.transition_matrix[1]
         symmetric = -(1.0 + phi22) / phi21 * takeoff_speed_m_s
-        nominal_speed = landing_side * self.speed_m_s
+        nominal_speed = landing_side.lateral_sign * self.speed_m_s
         return float(symmetric - self.gain_m_per_m_s * (takeoff_speed_m_s - nominal_speed))
 
 

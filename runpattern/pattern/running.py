@@ -29,7 +29,9 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import SpecError
+from ..errors import ParameterError
+from ..side import SIDES, Side
+from .footsteps import DEFAULT_STEP_WIDTH_M
 from .horizontal import (
     FootPlacementLaw,
     LateralOrbit,
@@ -49,6 +51,23 @@ FloatArray = NDArray[np.float64]
 TIME_EPSILON_S = 1e-9
 #: Lateral eigenvalues must stay this far inside the unit circle (|λ| < 1).
 UNIT_CIRCLE = 1.0
+
+#: Gravity g when none is given, in [m/s²].
+DEFAULT_GRAVITY_M_S2 = 9.81
+#: Wrist-to-foot gain k_arm of eq. 24 (dimensionless), the paper's value.
+DEFAULT_ARM_SWING_GAIN = -0.6
+#: Lateral step eigenvalue λ_y (dimensionless): 0 settles the sway in one step.
+DEFAULT_LATERAL_STEP_EIGENVALUE = 0.0
+#: Swing-foot clearance at mid-swing, in [m].
+DEFAULT_SWING_HEIGHT_M = 0.1
+#: Steps over which the desired speed ramps from 0 to ẋ_d.
+DEFAULT_RAMP_STEPS = 10
+#: Steps held at ẋ_d after the ramp.
+DEFAULT_HOLD_STEPS = 40
+#: Standstill to the first support, in [s].
+DEFAULT_START_TIME_S = 0.5
+#: Sampling period of the pattern, in [s] (1 kHz).
+DEFAULT_SAMPLE_PERIOD_S = 1e-3
 
 
 @dataclass(frozen=True)
@@ -78,47 +97,27 @@ class RunningProblem:
     support_time_s: float
     flight_time_s: float
     leg_length_m: float
-    gravity_m_s2: float = 9.81
+    gravity_m_s2: float = DEFAULT_GRAVITY_M_S2
     speed_gain_m_per_m_s: float | None = None
     step_eigenvalue: float | None = None
-    arm_swing_gain: float = -0.6
+    arm_swing_gain: float = DEFAULT_ARM_SWING_GAIN
     foot_placement: FootPlacementLaw = FootPlacementLaw.RAIBERT
-    step_width_m: float = 0.2
-    lateral_step_eigenvalue: float = 0.0
-    swing_height_m: float = 0.1
-    ramp_steps: int = 10
-    hold_steps: int = 40
-    start_time_s: float = 0.5
-    sample_period_s: float = 1e-3
+    step_width_m: float = DEFAULT_STEP_WIDTH_M
+    lateral_step_eigenvalue: float = DEFAULT_LATERAL_STEP_EIGENVALUE
+    swing_height_m: float = DEFAULT_SWING_HEIGHT_M
+    ramp_steps: int = DEFAULT_RAMP_STEPS
+    hold_steps: int = DEFAULT_HOLD_STEPS
+    start_time_s: float = DEFAULT_START_TIME_S
+    sample_period_s: float = DEFAULT_SAMPLE_PERIOD_S
 
-    #: Spec key of every attribute, so that errors name what the user wrote.
-    SPEC_KEYS = {  # noqa: RUF012 - class-level constant mapping, not a field
-        "speed_m_s": "gait.speed",
-        "support_time_s": "gait.support_time",
-        "flight_time_s": "gait.flight_time",
-        "leg_length_m": "gait.leg_length",
-        "gravity_m_s2": "gravity",
-        "speed_gain_m_per_m_s": "gait.speed_gain",
-        "step_eigenvalue": "gait.step_eigenvalue",
-        "arm_swing_gain": "gait.arm_swing_gain",
-        "foot_placement": "gait.foot_placement",
-        "step_width_m": "gait.step_width",
-        "lateral_step_eigenvalue": "gait.lateral_step_eigenvalue",
-        "swing_height_m": "gait.swing_height",
-        "ramp_steps": "pattern.ramp_steps",
-        "hold_steps": "pattern.hold_steps",
-        "start_time_s": "pattern.start_time",
-        "sample_period_s": "pattern.sample_rate",
-    }
-
-    def _error(self, attribute: str, reason: str) -> SpecError:
-        return SpecError(self.SPEC_KEYS[attribute], getattr(self, attribute), reason)
+    def _error(self, attribute: str, reason: str) -> ParameterError:
+        return ParameterError(attribute, getattr(self, attribute), reason)
 
     def check_constraints(self) -> None:
         """Check every value and the cross-field conditions before any work.
 
         Raises:
-            SpecError: Naming the spec key and value of the first violation.
+            ParameterError: Naming the parameter and value of the first violation.
         """
         self._check_values()
         self._check_gain_choice()
@@ -167,10 +166,10 @@ class RunningProblem:
         has_eigenvalue = self.step_eigenvalue is not None
         if has_gain == has_eigenvalue:
             value = (self.speed_gain_m_per_m_s, self.step_eigenvalue)
-            raise SpecError(
-                "gait.speed_gain/gait.step_eigenvalue",
+            raise ParameterError(
+                "speed_gain_m_per_m_s/step_eigenvalue",
                 value,
-                "give exactly one of speed_gain and step_eigenvalue",
+                "give exactly one of the speed gain and the step eigenvalue",
             )
 
     def _check_stability(self, solution: RunningSolution) -> None:
@@ -183,7 +182,7 @@ class RunningProblem:
         )
         raise self._error(
             attribute,
-            f"unstable step map: |λ| = {abs(lam):.3f} ≥ 1; stable speed_gain range is "
+            f"unstable step map: |λ| = {abs(lam):.3f} ≥ 1; the stable speed-gain range is "
             f"({low:.4f}, {high:.4f}) m/(m/s)",
         )
 
@@ -191,7 +190,7 @@ class RunningProblem:
         """Check the problem, then solve the vertical and horizontal elements.
 
         Raises:
-            SpecError: If :meth:`check_constraints` fails.
+            ParameterError: If :meth:`check_constraints` fails.
         """
         self.check_constraints()
         return self._solve_unchecked()
@@ -284,14 +283,11 @@ class _Supports:
     """Per-support-phase events of a running pattern (index j = 0 is the first support)."""
 
     touchdown_s: FloatArray
-    side: NDArray[np.int64]  # +1 left, −1 right
+    side: tuple[Side, ...]  # the stance foot of each support
     foot_xy_m: FloatArray  # (n, 2) world position of the stance foot
     entry_x: FloatArray  # (n, 2) (x_i, ẋ_i) relative to the foot
     entry_y: FloatArray  # (n, 2) (y_i, ẏ_i) relative to the foot
     target_speed_m_s: FloatArray  # (n,) desired speed used to place the next foot
-
-
-LEFT, RIGHT = 1, -1
 
 
 def _plan_supports(solution: RunningSolution) -> _Supports:
@@ -302,7 +298,7 @@ def _plan_supports(solution: RunningSolution) -> _Supports:
     n = 1 + p.ramp_steps + p.hold_steps + 1
     step_s = p.support_time_s + p.flight_time_s
     touchdown = np.asarray(p.start_time_s - p.support_time_s / 2.0 + step_s * np.arange(n), float)
-    side = np.where(np.arange(n) % 2 == 0, RIGHT, LEFT)
+    side = tuple(Side.RIGHT if j % 2 == 0 else Side.LEFT for j in range(n))
     foot = np.zeros((n, 2))
     entry_x = np.zeros((n, 2))
     entry_y = np.zeros((n, 2))
@@ -321,12 +317,12 @@ def _plan_supports(solution: RunningSolution) -> _Supports:
         landing_x = foot[j, 0] + x_f[0] + x_f[1] * p.flight_time_s
         landing_y = foot[j, 1] + y_f[0] + y_f[1] * p.flight_time_s
         entry_x[j + 1] = (solution.sagittal.placement_m(x_f[1], target[j]), x_f[1])
-        entry_y[j + 1] = (lat.placement_m(y_f[1], int(side[j + 1])), y_f[1])
+        entry_y[j + 1] = (lat.placement_m(y_f[1], side[j + 1]), y_f[1])
         foot[j + 1] = (landing_x - entry_x[j + 1, 0], landing_y - entry_y[j + 1, 0])
     worst = int(np.argmax(np.abs(entry_x[:, 0])))
     if abs(entry_x[worst, 0]) >= p.leg_length_m:
-        raise SpecError(
-            "gait.speed",
+        raise ParameterError(
+            "speed_m_s",
             p.speed_m_s,
             f"touchdown offset |x_i| = {abs(entry_x[worst, 0]):.3f} m at step {worst} "
             f"exceeds the leg length l0 = {p.leg_length_m:.3f} m",
@@ -344,7 +340,7 @@ def generate_running_pattern(solution: RunningSolution) -> Pattern:
         The pattern from standstill through the speed ramp to the end of the last support.
 
     Raises:
-        SpecError: If a touchdown offset during the ramp exceeds the leg length.
+        ParameterError: If a touchdown offset during the ramp exceeds the leg length.
     """
     p = solution.problem
     supports = _plan_supports(solution)
@@ -352,12 +348,12 @@ def generate_running_pattern(solution: RunningSolution) -> Pattern:
     n_samples = math.floor(end_s / p.sample_period_s + TIME_EPSILON_S) + 1
     t = np.arange(n_samples) * p.sample_period_s
     mass = _mass_trajectory(solution, supports, t)
-    feet = {s: _foot_trajectory(solution, supports, mass, t, s) for s in (LEFT, RIGHT)}
-    contact = {s: feet[s][2] for s in (LEFT, RIGHT)}
+    feet = {s: _foot_trajectory(solution, supports, mass, t, s) for s in SIDES}
+    contact = {s: feet[s][2] for s in SIDES}
     phase = np.full(n_samples, Phase.FLIGHT, dtype=np.int64)
-    phase[contact[LEFT] & contact[RIGHT]] = Phase.DOUBLE_SUPPORT
-    phase[contact[LEFT] & ~contact[RIGHT]] = Phase.LEFT_SUPPORT
-    phase[~contact[LEFT] & contact[RIGHT]] = Phase.RIGHT_SUPPORT
+    phase[contact[Side.LEFT] & contact[Side.RIGHT]] = Phase.DOUBLE_SUPPORT
+    phase[contact[Side.LEFT] & ~contact[Side.RIGHT]] = Phase.LEFT_SUPPORT
+    phase[~contact[Side.LEFT] & contact[Side.RIGHT]] = Phase.RIGHT_SUPPORT
     k_arm = p.arm_swing_gain
     return Pattern(
         kind=GaitKind.RUN,
@@ -365,16 +361,16 @@ def generate_running_pattern(solution: RunningSolution) -> Pattern:
         com_position_in_world=mass[0],
         com_velocity_in_world=mass[1],
         com_acceleration_in_world=mass[2],
-        left_foot_position_in_world=feet[LEFT][0],
-        right_foot_position_in_world=feet[RIGHT][0],
-        left_foot_velocity_in_world=feet[LEFT][1],
-        right_foot_velocity_in_world=feet[RIGHT][1],
-        contact_left=contact[LEFT],
-        contact_right=contact[RIGHT],
+        left_foot_position_in_world=feet[Side.LEFT][0],
+        right_foot_position_in_world=feet[Side.RIGHT][0],
+        left_foot_velocity_in_world=feet[Side.LEFT][1],
+        right_foot_velocity_in_world=feet[Side.RIGHT][1],
+        contact_left=contact[Side.LEFT],
+        contact_right=contact[Side.RIGHT],
         phase=phase,
         # eq. 24: both measured along the running direction relative to the waist.
-        left_wrist_x_in_waist=k_arm * (feet[LEFT][0][:, 0] - mass[0][:, 0]),
-        right_wrist_x_in_waist=k_arm * (feet[RIGHT][0][:, 0] - mass[0][:, 0]),
+        left_wrist_x_in_waist=k_arm * (feet[Side.LEFT][0][:, 0] - mass[0][:, 0]),
+        right_wrist_x_in_waist=k_arm * (feet[Side.RIGHT][0][:, 0] - mass[0][:, 0]),
         target_speed_m_s=mass[3],
     )
 
@@ -487,15 +483,15 @@ def _foot_trajectory(
     supports: _Supports,
     mass: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
     t: FloatArray,
-    side: int,
+    side: Side,
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
     """One foot's sole position, velocity (each (N, 3)) and contact flag (N,)."""
     p = solution.problem
-    own = np.flatnonzero(supports.side == side)
-    initial_xy = np.array([0.0, side * p.step_width_m / 2.0])
+    own = [j for j, stance in enumerate(supports.side) if stance is side]
+    initial_xy = np.array([0.0, side.lateral_sign * p.step_width_m / 2.0])
     # Stance intervals: standing at the start, then each own support.
     starts = [0.0]
-    ends = [supports.touchdown_s[0] + p.support_time_s if side == RIGHT else p.start_time_s]
+    ends = [supports.touchdown_s[0] + p.support_time_s if side is Side.RIGHT else p.start_time_s]
     places = [initial_xy]
     for j in own:
         if j == 0:
@@ -519,7 +515,7 @@ def _foot_trajectory(
                 swing,
                 (t1, starts[k + 1]),
                 (xy, places[k + 1]),
-                k == 0 and side == LEFT,
+                k == 0 and side is Side.LEFT,
                 pos,
                 vel,
             )

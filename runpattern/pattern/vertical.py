@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from scipy.optimize import brentq
 
-from ..errors import SpecError
+from ..errors import ParameterError
 
 __all__ = ["VerticalSolution", "solve_vertical"]
 
@@ -139,16 +139,17 @@ def solve_vertical(
         The unique solution (α, ω) and the quantities derived from it.
 
     Raises:
-        SpecError: If a time, the length or gravity is not a positive finite number.
+        ParameterError: If a time, the length or gravity is not a positive finite
+            number (naming the argument, e.g. ``flight_time_s``).
     """
     for name, value in (
-        ("gait.flight_time", flight_time_s),
-        ("gait.support_time", support_time_s),
-        ("gait.leg_length", leg_length_m),
-        ("gravity", gravity_m_s2),
+        ("flight_time_s", flight_time_s),
+        ("support_time_s", support_time_s),
+        ("leg_length_m", leg_length_m),
+        ("gravity_m_s2", gravity_m_s2),
     ):
         if not (math.isfinite(value) and value > 0.0):
-            raise SpecError(name, value, "must be a positive finite number")
+            raise ParameterError(name, value, "must be a positive finite number")
     target = flight_time_s / support_time_s
     lo, hi = BRACKET_MARGIN_RAD, math.pi / 2.0 - BRACKET_MARGIN_RAD
     # The ratio falls monotonically from +inf to 0 on (0, π/2): the bracket always holds a root.

@@ -21,7 +21,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import PatternError, SpecError
+from ..errors import ParameterError, PatternError
 from .footsteps import (
     DEFAULT_DOUBLE_SUPPORT_RATIO,
     DEFAULT_N_STEPS,
@@ -43,6 +43,7 @@ from .preview import (
     cart_table_model,
     compute_preview_gains,
 )
+from .running import DEFAULT_ARM_SWING_GAIN
 from .trajectory import GaitKind, Pattern, Phase
 
 __all__ = [
@@ -69,8 +70,6 @@ DEFAULT_WEIGHT_ZMP_ERROR = 1.0
 DEFAULT_WEIGHT_JERK = 1.0e-6
 #: Sampling period in [s] (Kajita 2003).
 DEFAULT_SAMPLE_PERIOD_S = 0.005
-#: Wrist-to-foot gain k_arm of eq. 24, the paper's running value.
-DEFAULT_ARM_SWING_GAIN = -0.6
 #: Fewest samples a double- or single-support phase may span.
 MIN_SAMPLES_PER_PHASE = 2
 
@@ -117,7 +116,7 @@ class WalkingParameters:
         """Validate every field.
 
         Raises:
-            SpecError: With ``field`` the offending dataclass field name, for a
+            ParameterError: Naming the offending field, for a
                 value that is not a finite number, a non-positive time, length,
                 weight or gravity, a negative speed, a ratio outside (0, 1), a
                 non-integer or too small ``n_steps``, a preview window shorter
@@ -145,18 +144,20 @@ class WalkingParameters:
         )
         for name in positive:
             if getattr(self, name) <= 0.0:
-                raise SpecError(name, getattr(self, name), "must be > 0")
+                raise ParameterError(name, getattr(self, name), "must be > 0")
         if self.speed_m_s < 0.0:
-            raise SpecError("speed_m_s", self.speed_m_s, "must be ≥ 0 (walking is along +x)")
+            raise ParameterError("speed_m_s", self.speed_m_s, "must be ≥ 0 (walking is along +x)")
         if not 0.0 < self.double_support_ratio < 1.0:
-            raise SpecError("double_support_ratio", self.double_support_ratio, "must be in (0, 1)")
+            raise ParameterError(
+                "double_support_ratio", self.double_support_ratio, "must be in (0, 1)"
+            )
         if not isinstance(self.n_steps, numbers.Integral) or self.n_steps < MIN_N_STEPS:
-            raise SpecError("n_steps", self.n_steps, f"must be an integer ≥ {MIN_N_STEPS}")
+            raise ParameterError("n_steps", self.n_steps, f"must be an integer ≥ {MIN_N_STEPS}")
 
     def _check_relations(self) -> None:
         """Constraints between fields."""
         if self.preview_window_s < self.step_period_s:
-            raise SpecError(
+            raise ParameterError(
                 "preview_window_s",
                 self.preview_window_s,
                 f"must be ≥ step_period_s = {self.step_period_s} s",
@@ -165,14 +166,14 @@ class WalkingParameters:
             self.double_support_ratio, 1.0 - self.double_support_ratio
         )
         if shortest_phase_s < MIN_SAMPLES_PER_PHASE * self.sample_period_s:
-            raise SpecError(
+            raise ParameterError(
                 "sample_period_s",
                 self.sample_period_s,
                 f"must be ≤ 1/{MIN_SAMPLES_PER_PHASE} of the shortest support phase "
                 f"({shortest_phase_s} s)",
             )
         if self.com_height_m - self.height_offset_m <= 0.0:
-            raise SpecError(
+            raise ParameterError(
                 "height_offset_m",
                 self.height_offset_m,
                 f"must be < com_height_m = {self.com_height_m} m",
@@ -185,18 +186,18 @@ class WalkingParameters:
 
 
 def _require_finite(name: str, value: object) -> None:
-    """Raise SpecError naming ``name`` unless ``value`` is a finite real number (not a bool)."""
+    """Raise ParameterError naming ``name`` unless ``value`` is a finite real (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise SpecError(name, value, "must be a finite number")
+        raise ParameterError(name, value, "must be a finite number")
     if not math.isfinite(value):
-        raise SpecError(name, value, "must be a finite number")
+        raise ParameterError(name, value, "must be a finite number")
 
 
 def footstep_plan(params: WalkingParameters) -> FootstepPlan:
     """Footstep plan of the walk described by ``params`` (checked first).
 
     Raises:
-        SpecError: If ``params`` is invalid.
+        ParameterError: If ``params`` is invalid.
     """
     params.check()
     return plan_straight_walk(
@@ -221,7 +222,7 @@ def generate_walking_pattern(params: WalkingParameters) -> Pattern:
         double support to the end of the last one, 0 while standing.
 
     Raises:
-        SpecError: If ``params`` is invalid.
+        ParameterError: If ``params`` is invalid.
         PatternError: If the preview controller cannot be built.
     """
     plan = footstep_plan(params)

@@ -20,12 +20,12 @@ from numpy.typing import NDArray
 from runpattern.errors import SpecError
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
 from runpattern.kinematics.whole_body import JointTrajectory, WholeBodyKinematics
-from runpattern.pattern.gaits import GaitSolution, solve_gait
+from runpattern.pattern.gaits import GaitSolution
 from runpattern.pattern.trajectory import GaitKind, Pattern, Phase
 from runpattern.robot.actuators import ActuatorTable, load_actuator_table
 from runpattern.robot.description import SIDES, RobotDescription
 from runpattern.robot.model import RobotModel
-from runpattern.spec import GaitSpec, SimSpec
+from runpattern.spec import GaitSpec, SimSpec, solve_gait
 
 from .backend import SimSettings, SoleRectangle, robot_load_spec
 from .controllers.base import Controller, JointReferences

@@ -10,6 +10,7 @@ from runpattern.pattern.horizontal import (
     lateral_orbit,
 )
 from runpattern.pattern.vertical import solve_vertical
+from runpattern.side import Side
 
 G = 9.81
 
@@ -117,8 +118,8 @@ def test_lateral_orbit_is_periodic_and_fits_the_step_width(dynamics: SupportDyna
     assert yd_f == pytest.approx(v, abs=1e-12)
     assert 2 * d + v * 0.12 == pytest.approx(0.2, abs=1e-12)  # feet ±0.1 m apart
     # Landing on the left foot at the nominal speed puts the mass at −d.
-    assert orbit.placement_m(v, landing_side=+1) == pytest.approx(-d, abs=1e-12)
-    # The notes measured about 0.09 m inset and 0.2 m/s sideways for this gait.
+    assert orbit.placement_m(v, landing_side=Side.LEFT) == pytest.approx(-d, abs=1e-12)
+    # docs/pattern.md: about 0.09 m inset and 0.2 m/s sideways worked for this gait.
     assert 0.07 < d < 0.1
     assert 0.15 < v < 0.3
 
@@ -127,11 +128,11 @@ def test_lateral_feedback_converges_with_its_eigenvalue(dynamics: SupportDynamic
     J = dynamics.transition_matrix
     orbit = lateral_orbit(J, 0.12, 0.2, 0.5)
     assert orbit.step_eigenvalue == pytest.approx(0.5, abs=1e-12)
-    state, side, errors = np.array([0.1, -0.35]), +1, []
+    state, side, errors = np.array([0.1, -0.35]), Side.LEFT, []
     for _ in range(12):
         _, yd_f = J @ state
         errors.append(abs(yd_f) - orbit.speed_m_s)
         state = np.array([orbit.placement_m(yd_f, side), yd_f])
-        side = -side
+        side = side.other
     ratios = np.array(errors[2:]) / np.array(errors[1:-1])
     np.testing.assert_allclose(np.abs(ratios), 0.5, atol=1e-6)

@@ -1,6 +1,9 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
+from runpattern.errors import ParameterError
 from runpattern.pattern.running import RunningProblem, RunningSolution, generate_running_pattern
 from runpattern.pattern.table import PATTERN_CSV_FLOAT_FORMAT, pattern_frame
 from runpattern.pattern.trajectory import Pattern, Phase
@@ -138,3 +141,25 @@ def test_same_problem_gives_the_same_csv_bytes(table1_problem: RunningProblem) -
         return frame.to_csv(index=False, float_format=PATTERN_CSV_FLOAT_FORMAT).encode()
 
     assert csv() == csv()
+
+
+@pytest.mark.parametrize(
+    ("change", "parameter"),
+    [
+        ({"speed_gain_m_per_m_s": 0.5}, "speed_gain_m_per_m_s"),  # |λ| ≥ 1
+        ({"step_eigenvalue": 0.0}, "speed_gain_m_per_m_s/step_eigenvalue"),  # both given
+        ({"speed_m_s": 9.0}, "speed_m_s"),  # steady touchdown beyond the leg
+        ({"sample_period_s": 0.05}, "sample_period_s"),  # under 4 samples per flight
+        ({"hold_steps": 0}, "hold_steps"),
+    ],
+)
+def test_a_bad_problem_names_its_own_parameter(
+    table1_problem: RunningProblem, change: dict[str, object], parameter: str
+) -> None:
+    problem = dataclasses.replace(table1_problem, **change)  # type: ignore[arg-type]
+    with pytest.raises(ParameterError) as info:
+        problem.check_constraints()
+    assert info.value.parameter == parameter
+    if "/" not in parameter:
+        assert info.value.value == getattr(problem, parameter)
+    assert str(info.value).startswith(f"{parameter} = ")

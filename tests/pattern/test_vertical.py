@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from runpattern.errors import SpecError
+from runpattern.errors import ParameterError
 from runpattern.pattern.vertical import solve_vertical
 
 G = 9.81
@@ -66,13 +66,13 @@ def test_property_any_positive_pair_is_solved(
 @pytest.mark.parametrize(
     ("args", "field"),
     [
-        ((0.0, 0.18, 0.5, G), "gait.flight_time"),
-        ((0.1, -0.18, 0.5, G), "gait.support_time"),
-        ((0.1, 0.18, float("nan"), G), "gait.leg_length"),
-        ((0.1, 0.18, 0.5, float("inf")), "gravity"),
+        ((0.0, 0.18, 0.5, G), "flight_time_s"),
+        ((0.1, -0.18, 0.5, G), "support_time_s"),
+        ((0.1, 0.18, float("nan"), G), "leg_length_m"),
+        ((0.1, 0.18, 0.5, float("inf")), "gravity_m_s2"),
     ],
 )
-def test_bad_values_name_the_field(args: tuple[float, ...], field: str) -> None:
-    with pytest.raises(SpecError) as info:
+def test_bad_values_name_the_parameter(args: tuple[float, ...], field: str) -> None:
+    with pytest.raises(ParameterError) as info:
         solve_vertical(*args)
-    assert info.value.field == field
+    assert info.value.parameter == field

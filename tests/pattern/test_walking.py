@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-from runpattern.errors import PatternError, SpecError
+from runpattern.errors import ParameterError, PatternError
 from runpattern.pattern.trajectory import GaitKind, Pattern, Phase
 from runpattern.pattern.walking import (
     WalkingParameters,
@@ -200,9 +200,9 @@ def test_zmp_tracking_needs_a_reference(pattern: Pattern, params: WalkingParamet
         ("n_steps", True),
     ],
 )
-def test_bad_parameters_raise_spec_error_naming_the_field(field: str, value: Any) -> None:
+def test_bad_parameters_raise_parameter_error_naming_the_field(field: str, value: Any) -> None:
     params = dataclasses.replace(WalkingParameters(), **{field: value})
-    with pytest.raises(SpecError) as caught:
+    with pytest.raises(ParameterError) as caught:
         generate_walking_pattern(params)
-    assert caught.value.field == field
+    assert caught.value.parameter == field
     assert field in str(caught.value)
