@@ -26,7 +26,8 @@ from runpattern.robot.actuators import load_actuator_table
 from runpattern.robot.description import load_robot_description
 from runpattern.sim.backend import robot_load_spec
 from runpattern.sim.controllers.base import Controller, JointReferences
-from runpattern.sim.controllers.paper_pd import PaperPDController, gains_by_joint
+from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import InitialState, simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
 
@@ -71,7 +72,9 @@ def settle(backend: PybulletBackend) -> tuple[InitialState, np.ndarray]:
     backend.reset((0.0, 0.0, 1.0), (0, 0, 0, 1), q)
     height = 1.0 - float(backend.link_position_in_world("l_sole")[2]) + 1e-3
     refs = JointReferences.constant(joints, q, (0.0, 0.0, height), SETTLE_S, backend.dt_s)
-    result = simulate(backend, PaperPDController(gains_by_joint(joints)), refs)
+    result = simulate(
+        backend, PaperPDController(resolve_gains({name: name for name in joints})), refs
+    )
     if result.fall is not None:
         raise SystemExit(f"settling failed: {result.fall}")
     tau = result.log[[f"tau_{j}" for j in joints]].iloc[-1].to_numpy()

@@ -153,14 +153,14 @@ def simulate(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
 ) -> None:
     """Simulate SPEC's pattern on its robot in pybullet; write log.csv, summary.json, frames."""
-    from .sim.pipeline import (
+    from .spec import resolve_robot_path
+    from .workflow import (
         duration_s,
         plan_simulation,
         run_plan,
         snapshot_times_s,
         summary_document,
     )
-    from .spec import resolve_robot_path
 
     try:
         gait_spec = _spec_with_overrides(spec, overrides or [])
@@ -175,7 +175,7 @@ def simulate(
     except RunpatternError as error:  # e.g. a robot the controller cannot drive
         raise _fail(error) from None
     summary = summary_document(plan, result)
-    _write_run(out, result, summary, snapshot_times_s(plan.sim, duration_s(plan)))
+    _write_run(out, result, summary, snapshot_times_s(plan.run_settings, duration_s(plan)))
     if result.fall is not None:
         fall = result.fall
         typer.echo(
@@ -245,9 +245,9 @@ def _write_run(
     import numpy as np
 
     from .outputs import csv_bytes, json_bytes, write_atomically
-    from .sim.pipeline import GIF_FRAME_MS
     from .sim.recorder import LOG_FLOAT_FORMAT
     from .sim.snapshots import animated_gif, png_bytes
+    from .workflow import GIF_FRAME_MS
 
     files = {
         "log.csv": csv_bytes(result.log, LOG_FLOAT_FORMAT),

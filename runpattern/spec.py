@@ -24,9 +24,11 @@ Example (the paper's Table 1)::
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, ClassVar, Literal
 
 import yaml
@@ -36,6 +38,11 @@ from .errors import SpecError
 from .pattern.horizontal import FootPlacementLaw
 from .pattern.running import RunningProblem
 from .pattern.walking import WalkingParameters
+from .sim.backend import MAX_DT_S
+from .sim.controllers.gains import PDGain
+from .sim.controllers.running.options import ArmSwingMode, StabilisedOptions
+from .sim.controllers.walking.stabiliser import WalkStabiliserSettings
+from .sim.settings import ControllerKind, ControllerSettings, RunSettings, SimulationSettings
 
 __all__ = [
     "GainSpec",
@@ -62,32 +69,52 @@ class _StrictModel(BaseModel):
 
 
 class GainSpec(_StrictModel):
-    """PD gains of one joint role (eq. 23)."""
+    """PD gains of one joint role or joint (eq. 23)."""
 
     kp: float = Field(ge=0.0, description="stiffness [N·m/rad]")
     kv: float = Field(ge=0.0, description="damping [N·m·s/rad]")
 
+    def to_gain(self) -> PDGain:
+        """The sim layer's gain."""
+        return PDGain(self.kp, self.kv)
 
-#: Largest simulation step the tool accepts, in [s] (1 ms: the notes' finding).
-MAX_SIM_DT_S = 1e-3
+
+_RUN = RunSettings()
+_CONTROLLER = ControllerSettings()
+_STABILISED = StabilisedOptions()
+_WALK = WalkStabiliserSettings()
 
 
 class StabilisedSpec(_StrictModel):
     """``sim.stabilised:`` switches of the stabilised running controller (ablations).
 
-    Each part is on by default; see runpattern.sim.controllers.stabilised.
+    Each part is on by default; see runpattern.sim.controllers.running.
     """
 
-    trunk_moment: bool = Field(True, description="hold trunk attitude by stance-foot moments")
-    yaw_feedback: bool = Field(True, description="include yaw in the trunk moment")
-    swing_relative_to_pelvis: bool = Field(True, description="plan the swing on the pelvis")
-    swing_velocity_matching: bool = Field(True, description="swing starts at the foot's velocity")
-    gain_ramp: float = Field(0.02, ge=0.0, description="swing gain ramp after liftoff [s]")
-    arm_swing: Literal["eq24", "hip_difference", "off"] = Field(
-        "eq24", description="arm counter-swing law"
+    trunk_moment: bool = Field(
+        _STABILISED.trunk_moment, description="hold trunk attitude by stance-foot moments"
     )
-    arm_swing_scale: float = Field(1.5, description="factor on gait.arm_swing_gain (eq. 24)")
-    speed_scale: float = Field(1.06, gt=0.0, description="factor on the commanded speed")
+    yaw_feedback: bool = Field(
+        _STABILISED.yaw_feedback, description="include yaw in the trunk moment"
+    )
+    swing_relative_to_pelvis: bool = Field(
+        _STABILISED.swing_relative_to_pelvis, description="plan the swing on the pelvis"
+    )
+    swing_velocity_matching: bool = Field(
+        _STABILISED.swing_velocity_matching, description="swing starts at the foot's velocity"
+    )
+    gain_ramp: float = Field(
+        _STABILISED.gain_ramp_s, ge=0.0, description="swing gain ramp after liftoff [s]"
+    )
+    arm_swing: Literal["eq24", "hip_difference", "off"] = Field(
+        _STABILISED.arm_swing.value, description="arm counter-swing law"
+    )
+    arm_swing_scale: float = Field(
+        _STABILISED.arm_swing_scale, description="factor on gait.arm_swing_gain (eq. 24)"
+    )
+    speed_scale: float = Field(
+        _STABILISED.speed_scale, gt=0.0, description="factor on the commanded speed"
+    )
 
     @field_validator("arm_swing", mode="before")
     @classmethod
@@ -100,47 +127,110 @@ class SimSpec(_StrictModel):
     """``sim:`` section: the simulation of the pattern on the robot (runpattern simulate)."""
 
     controller: Literal["paper_pd", "stabilised"] = Field(
-        "paper_pd", description="paper_pd: eq. 23 on the IK references; stabilised: see README"
+        _CONTROLLER.kind.value,
+        description="paper_pd: eq. 23 on the IK references; stabilised: see README",
     )
     stabilised: StabilisedSpec = Field(
         default_factory=StabilisedSpec, description="switches of the stabilised run controller"
     )
-    dt: float = Field(MAX_SIM_DT_S, gt=0.0, le=MAX_SIM_DT_S, description="step [s]")
-    friction: float = Field(1.0, gt=0.0, description="ground lateral friction coefficient")
-    solver_iterations: int = Field(50, ge=1, description="pybullet constraint iterations")
-    rotor_inertia: bool = Field(True, description="model gear_ratio² × rotor inertia")
-    fall_tilt: float = Field(1.0, gt=0.0, lt=3.14159, description="trunk tilt that is a fall [rad]")
-    log_rate: float = Field(1000.0, gt=0.0, description="log rows per second [Hz]")
-    duration: float | None = Field(None, gt=0.0, description="[s]; default the pattern's")
-    snapshots: int = Field(8, ge=0, description="PNG frames spread over the run (Fig. 11)")
-    gif_frames: int = Field(40, ge=0, description="frames of the animated GIF")
+    dt: float = Field(_RUN.dt_s, gt=0.0, le=MAX_DT_S, description="step [s]")
+    friction: float = Field(_RUN.friction, gt=0.0, description="ground lateral friction")
+    solver_iterations: int = Field(
+        _RUN.solver_iterations, ge=1, description="pybullet constraint iterations"
+    )
+    rotor_inertia: bool = Field(_RUN.rotor_inertia, description="model gear_ratio² × rotor inertia")
+    fall_tilt: float = Field(
+        _RUN.fall_tilt_rad, gt=0.0, lt=3.14159, description="trunk tilt that is a fall [rad]"
+    )
+    log_rate: float = Field(_RUN.log_rate_hz, gt=0.0, description="log rows per second [Hz]")
+    duration: float | None = Field(
+        _RUN.duration_s, gt=0.0, description="[s]; default the pattern's"
+    )
+    snapshots: int = Field(
+        _RUN.snapshots, ge=0, description="PNG frames spread over the run (Fig. 11)"
+    )
+    gif_frames: int = Field(_RUN.gif_frames, ge=0, description="frames of the animated GIF")
     gains: dict[str, GainSpec] = Field(
-        default_factory=dict, description="PD gains by joint role, over the built-in ones"
+        default_factory=dict,
+        description="PD gains by joint role or joint name, over the built-in ones",
     )
     landing_modification: bool = Field(
-        True, description="paper_pd: re-plan the landing leg on the measured flight (Fig. 9)"
+        _CONTROLLER.landing_modification,
+        description="paper_pd: re-plan the landing leg on the measured flight (Fig. 9)",
     )
     torque_limits: bool = Field(
-        False, description="clip each joint's torque to actuators.yaml's torque limit"
+        _RUN.torque_limits, description="clip each joint's torque to actuators.yaml's torque limit"
     )
     # Walking stabiliser (controller: stabilised on a walk spec; runpattern.sim.controllers
-    # .walk_stabiliser): CoP bound and damping on the stance ankles, trunk attitude on the hips.
+    # .walking): CoP bound and damping on the stance ankles, trunk attitude on the hips.
     walk_cop_margin: float = Field(
-        0.02, ge=0.0, description="stabilised walk: CoP kept this far inside the sole [m]"
+        _WALK.cop_margin_m,
+        ge=0.0,
+        description="stabilised walk: CoP kept this far inside the sole [m]",
     )
     walk_attitude_kp: float = Field(
-        5.0e3,
+        _WALK.attitude_kp_Nm_rad,
         ge=0.0,
         description="stabilised walk: trunk attitude stiffness, stance hips [N·m/rad]",
     )
     walk_attitude_kv: float = Field(
-        500.0,
+        _WALK.attitude_kv_Nms_rad,
         ge=0.0,
         description="stabilised walk: trunk attitude damping, stance hips [N·m·s/rad]",
     )
     walk_ankle_kv: float = Field(
-        1.0e3, ge=0.0, description="stabilised walk: extra stance-ankle damping [N·m·s/rad]"
+        _WALK.stance_ankle_kv_Nms_rad,
+        ge=0.0,
+        description="stabilised walk: extra stance-ankle damping [N·m·s/rad]",
     )
+
+    def to_settings(self) -> SimulationSettings:
+        """The sim layer's parameters for this section: the one mapping of its keys.
+
+        The stabilised controller assumes the ground friction the world has, and
+        compensates the rotor inertia only where the simulator models it.
+        """
+        switches = self.stabilised
+        stabilised = dataclasses.replace(
+            _STABILISED,
+            trunk_moment=switches.trunk_moment,
+            yaw_feedback=switches.yaw_feedback,
+            swing_relative_to_pelvis=switches.swing_relative_to_pelvis,
+            swing_velocity_matching=switches.swing_velocity_matching,
+            gain_ramp_s=switches.gain_ramp,
+            arm_swing=ArmSwingMode(switches.arm_swing),
+            arm_swing_scale=switches.arm_swing_scale,
+            speed_scale=switches.speed_scale,
+            friction_coefficient=self.friction,
+            armature_scale=1.0 if self.rotor_inertia else 0.0,
+        )
+        walk = dataclasses.replace(
+            _WALK,
+            cop_margin_m=self.walk_cop_margin,
+            attitude_kp_Nm_rad=self.walk_attitude_kp,
+            attitude_kv_Nms_rad=self.walk_attitude_kv,
+            stance_ankle_kv_Nms_rad=self.walk_ankle_kv,
+        )
+        run = RunSettings(
+            dt_s=self.dt,
+            friction=self.friction,
+            solver_iterations=self.solver_iterations,
+            rotor_inertia=self.rotor_inertia,
+            fall_tilt_rad=self.fall_tilt,
+            log_rate_hz=self.log_rate,
+            duration_s=self.duration,
+            snapshots=self.snapshots,
+            gif_frames=self.gif_frames,
+            torque_limits=self.torque_limits,
+        )
+        controller = ControllerSettings(
+            kind=ControllerKind(self.controller),
+            gains=MappingProxyType({key: gain.to_gain() for key, gain in self.gains.items()}),
+            landing_modification=self.landing_modification,
+            stabilised=stabilised,
+            walk=walk,
+        )
+        return SimulationSettings(run=run, controller=controller)
 
 
 class RunGaitSpec(_StrictModel):

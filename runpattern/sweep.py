@@ -184,8 +184,8 @@ def _solve_fields(spec: GaitSpec) -> dict[str, object]:
 
 def _simulate_fields(spec: GaitSpec, spec_path: Path) -> dict[str, object]:
     from .analysis import RunData, joint_metrics, steady_state_window
-    from .sim.pipeline import plan_simulation, run_plan, summary_document
     from .spec import resolve_robot_path
+    from .workflow import plan_simulation, run_plan, summary_document
 
     plan = plan_simulation(spec, spec_path, resolve_robot_path(spec, spec_path))
     result = run_plan(plan)

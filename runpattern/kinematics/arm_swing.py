@@ -27,12 +27,18 @@ from numpy.typing import NDArray
 from runpattern.errors import ReachError
 from runpattern.robot.model import IDENTITY_QUATERNION_XYZW, RobotModel
 
-__all__ = ["ArmSwing"]
+__all__ = ["ARM_REACH_FRACTION", "ARM_TABLE_SIZE", "ArmSwing", "ArmSwingTable"]
 
 FloatArray = NDArray[np.float64]
 
 #: The running direction (world and upright-body x axis).
 _FORWARD = np.array([1.0, 0.0, 0.0])
+
+ARM_REACH_FRACTION = 0.95
+"""Share of the arm's swing radius that eq. 24's wrist displacement is clipped to."""
+
+ARM_TABLE_SIZE = 401
+"""Samples of the tabulated eq. 24 swing angle over the arm's reach."""
 
 
 @dataclass(frozen=True)
@@ -117,3 +123,36 @@ class ArmSwing:
         roots = (roots + np.pi) % (2.0 * np.pi) - np.pi
         nearest = roots[np.argmin(np.abs(roots), axis=0), np.arange(roots.shape[1])]
         return self.nominal_angle_rad + nearest
+
+
+@dataclass(frozen=True)
+class ArmSwingTable:
+    """Eq. 24's swing-joint angle per wrist displacement, tabulated once (a controller's lookup).
+
+    Attributes:
+        nominal_rad: The swing joint's nominal angle in [rad].
+        displacement_m: Wrist x displacements (k,) in [m], increasing, within reach.
+        angle_rad_table: Swing-joint angles for them (k,) in [rad].
+    """
+
+    nominal_rad: float
+    displacement_m: FloatArray
+    angle_rad_table: FloatArray
+
+    @classmethod
+    def from_arm(cls, arm: ArmSwing) -> ArmSwingTable:
+        """Tabulate :meth:`ArmSwing.swing_angles_rad` over ARM_REACH_FRACTION of the reach."""
+        u = arm.wrist_in_body - arm.point_in_body
+        across = u - arm.axis_in_body * (arm.axis_in_body @ u)
+        radius = float(np.linalg.norm(across))
+        # Reachable while |d + a| ≤ radius, a the x part of the wrist's lever.
+        a = float(across[0])
+        grid = np.linspace(
+            -ARM_REACH_FRACTION * radius - a, ARM_REACH_FRACTION * radius - a, ARM_TABLE_SIZE
+        )
+        angles = arm.swing_angles_rad(grid, np.zeros(ARM_TABLE_SIZE))
+        return cls(arm.nominal_angle_rad, grid, angles)
+
+    def angle_rad(self, wrist_x_m: float) -> float:
+        """Swing-joint angle in [rad] for a wrist displacement in [m], clipped to the reach."""
+        return float(np.interp(wrist_x_m, self.displacement_m, self.angle_rad_table))

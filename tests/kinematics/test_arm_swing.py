@@ -38,3 +38,18 @@ def test_too_large_swing_raises_reach_error(hrp1: RobotModel):
     assert caught.value.limb == "left_arm"
     assert caught.value.time_s == 0.7
     assert caught.value.excess_m > 0.0
+
+
+def test_tabulated_arm_swing_matches_eq_24(hrp1: RobotModel) -> None:
+    from runpattern.kinematics.arm_swing import ArmSwingTable
+
+    arm = ArmSwing.from_robot(hrp1, "left", WholeBodyKinematics(hrp1).nominal_rad)
+    table = ArmSwingTable.from_arm(arm)
+    displacements = np.linspace(-0.3, 0.3, 7)
+    direct = arm.swing_angles_rad(displacements, np.zeros(7))
+    tabulated = [table.angle_rad(d) for d in displacements]
+    # Linear interpolation on a 401-point table: error below 1e-4 rad.
+    np.testing.assert_allclose(tabulated, direct, atol=1e-4)
+    # Beyond the reach the angle is held at the reach's end, not extrapolated.
+    assert table.angle_rad(10.0) == pytest.approx(table.angle_rad_table[-1])
+    assert table.nominal_rad == arm.nominal_angle_rad

@@ -11,7 +11,8 @@ from runpattern.robot.actuators import load_actuator_table
 from runpattern.robot.description import load_robot_description
 from runpattern.sim.backend import robot_load_spec
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.paper_pd import PaperPDController, gains_by_joint
+from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
 
@@ -51,7 +52,7 @@ def test_hrp1_stands_two_seconds_under_paper_pd(hrp1):
     hrp1.reset((0.0, 0.0, 1.0), (0, 0, 0, 1), q)
     height = 1.0 - float(hrp1.link_position_in_world("l_sole")[2]) + 1e-3
     refs = JointReferences.constant(joints, q, (0.0, 0.0, height), 2.0, hrp1.dt_s)
-    result = simulate(hrp1, PaperPDController(gains_by_joint(joints)), refs)
+    result = simulate(hrp1, PaperPDController(resolve_gains({name: name for name in joints})), refs)
     log = result.log
     assert result.fall is None
     assert hrp1.robot_mass_kg == pytest.approx(117.0)  # kg, the paper's HRP1

@@ -5,7 +5,8 @@ import pytest
 
 from runpattern.errors import SimulationError
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.paper_pd import PaperPDController, PDGain, gains_by_joint
+from runpattern.sim.controllers.gains import PDGain, resolve_gains
+from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import LoopOptions, simulate
 from runpattern.sim.recorder import log_columns
 from runpattern.sim.snapshots import CameraSettings
@@ -27,7 +28,7 @@ def test_biped_stands_under_pd_with_rotor_inertia(make_biped, crouch):
     options = LoopOptions(snapshot_times_s=(0.0, 0.5), camera=CameraSettings(32, 24))
     result = simulate(
         backend,
-        PaperPDController(gains_by_joint(backend.joint_names)),
+        PaperPDController(resolve_gains({name: name for name in backend.joint_names})),
         refs,
         options=options,
         progress=lambda t, total: calls.append((t, total)),
@@ -49,14 +50,18 @@ def test_biped_stands_under_pd_with_rotor_inertia(make_biped, crouch):
 def test_same_gains_without_rotors_shake_the_light_biped_down(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 1.0)
-    result = simulate(backend, PaperPDController(gains_by_joint(backend.joint_names)), refs)
+    result = simulate(
+        backend,
+        PaperPDController(resolve_gains({name: name for name in backend.joint_names})),
+        refs,
+    )
     assert result.fall is not None
 
 
 def test_record_every_thins_the_log(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 0.1)
-    controller = PaperPDController(gains_by_joint(backend.joint_names))
+    controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
     result = simulate(backend, controller, refs, options=LoopOptions(record_every=10))
     assert len(result.log) == 10
     np.testing.assert_allclose(result.log["t"], np.arange(10) * 0.01, atol=1e-12)
@@ -65,7 +70,9 @@ def test_record_every_thins_the_log(make_biped, crouch):
 def test_unpowered_biped_falls_and_the_run_stops(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 3.0)
-    controller = PaperPDController(gains_by_joint(backend.joint_names, {"": _zero_gain()}))
+    controller = PaperPDController(
+        resolve_gains({name: name for name in backend.joint_names}, {"": _zero_gain()})
+    )
     result = simulate(backend, controller, refs)
     assert result.fall is not None
     assert result.summary.fell
@@ -76,7 +83,9 @@ def test_unpowered_biped_falls_and_the_run_stops(make_biped, crouch):
 def test_run_goes_on_after_a_fall_when_asked(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 1.0)
-    controller = PaperPDController(gains_by_joint(backend.joint_names, {"": _zero_gain()}))
+    controller = PaperPDController(
+        resolve_gains({name: name for name in backend.joint_names}, {"": _zero_gain()})
+    )
     options = LoopOptions(stop_on_fall=False, record_every=100)
     result = simulate(backend, controller, refs, options=options)
     assert result.fall is not None and result.info.sim_steps == 1000

@@ -9,7 +9,8 @@ import pytest
 from runpattern.errors import SimulationError
 from runpattern.sim.backend import ContactPoint
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.paper_pd import PaperPDController, gains_by_joint
+from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import simulate
 from runpattern.sim.recorder import log_columns
 from runpattern.sim.zmp import (
@@ -161,7 +162,7 @@ def test_standing_biped_zmp_is_under_its_centre_of_mass(make_biped, crouch):
     q, height = crouch()
     refs = JointReferences.constant(backend.joint_names, q, (0.0, 0.0, height + 1e-3), 2.0, 1e-3)
     planned = ZmpReference(np.array([0.0, 2.0]), np.array([[0.01, 0.0], [0.01, 0.0]]))
-    controller = PaperPDController(gains_by_joint(backend.joint_names))
+    controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
     result = simulate(backend, controller, refs, zmp_reference=planned)
     log = result.log
     assert list(log.columns) == log_columns(backend.joint_names, with_zmp=True)
@@ -181,7 +182,7 @@ def test_running_logs_keep_their_columns(make_biped, crouch):
     backend = make_biped(rotors=True)
     q, height = crouch()
     refs = JointReferences.constant(backend.joint_names, q, (0.0, 0.0, height + 1e-3), 0.01, 1e-3)
-    controller = PaperPDController(gains_by_joint(backend.joint_names))
+    controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
     log = simulate(backend, controller, refs).log
     assert list(log.columns) == log_columns(backend.joint_names)
     assert not set(ZMP_COLUMNS) & set(log.columns)

@@ -1,27 +1,37 @@
 """Controllers: measured state and precomputed references in, joint torques out.
 
-``paper_pd`` is the paper's eq. 23 (with the landing modification of Fig. 9);
-``stabilised`` the running controller that makes the robot run robustly;
-``walk_stabiliser`` the walking baseline's stabiliser around eq. 23.
+:mod:`.base` is the interface; :mod:`.paper` the paper's eq. 23 (with the
+landing modification of Fig. 9); :mod:`.running` the stabilised running
+controller; :mod:`.walking` the walking baseline's stabiliser around eq. 23;
+:mod:`.gains` the role tables and the one gain resolver; :mod:`.factory` the
+one place a controller is built from settings.
 """
 
 from .base import Controller, JointReferences
-from .landing import LandingModification, landing_table
-from .paper_pd import NOTES_GAINS_BY_ROLE, PaperPDController, PDGain, gains_by_joint
-from .stabilised import StabilisedController, StabilisedOptions
-from .walk_stabiliser import WalkStabiliser, WalkStabiliserSettings
+from .factory import ControllerInputs, build_controller, controller_gains, uses_walk_stabiliser
+from .gains import DEFAULT_GAINS_BY_ROLE, FALLBACK_GAIN, PDGain, resolve_gains
+from .paper import LandingModification, PaperPDController, landing_table
+from .running import ArmSwingMode, StabilisedController, StabilisedGains, StabilisedOptions
+from .walking import WalkStabiliser, WalkStabiliserSettings
 
 __all__ = [
-    "NOTES_GAINS_BY_ROLE",
+    "DEFAULT_GAINS_BY_ROLE",
+    "FALLBACK_GAIN",
+    "ArmSwingMode",
     "Controller",
+    "ControllerInputs",
     "JointReferences",
     "LandingModification",
     "PDGain",
     "PaperPDController",
     "StabilisedController",
+    "StabilisedGains",
     "StabilisedOptions",
     "WalkStabiliser",
     "WalkStabiliserSettings",
-    "gains_by_joint",
+    "build_controller",
+    "controller_gains",
     "landing_table",
+    "resolve_gains",
+    "uses_walk_stabiliser",
 ]

@@ -1,10 +1,9 @@
-"""Pure helpers of the simulate pipeline: joint roles and PD gains by role."""
+"""Roles of actuated joints: from robot.yaml's kinematic order, else the name sans side."""
 
 from pathlib import Path
 
 from runpattern.robot.description import load_robot_description
-from runpattern.sim.controllers.paper_pd import NOTES_GAINS_BY_ROLE, PDGain
-from runpattern.sim.pipeline import FALLBACK_GAIN, joint_roles, pd_gains
+from runpattern.sim.joint_roles import joint_roles, role_of_each_joint
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -19,6 +18,7 @@ def test_hrp1_roles_follow_the_kinematic_order() -> None:
     assert roles["l_shoulder_pitch"] == {"role": "shoulder_pitch", "side": "left"}
     assert roles["r_gripper"] == {"role": "gripper", "side": "right"}
     assert list(roles) == names
+    assert role_of_each_joint(description, names)["r_knee"] == "knee"
 
 
 def test_third_party_names_get_roles_from_robot_yaml() -> None:
@@ -26,15 +26,3 @@ def test_third_party_names_get_roles_from_robot_yaml() -> None:
     roles = joint_roles(description, ["leg_left_4_joint", "arm_right_1_joint"])
     assert roles["leg_left_4_joint"] == {"role": "knee", "side": "left"}
     assert roles["arm_right_1_joint"] == {"role": "arm_1_joint", "side": "right"}
-
-
-def test_gains_exact_role_then_substring_then_fallback_and_overrides() -> None:
-    roles = {
-        "a": {"role": "knee", "side": "left"},
-        "b": {"role": "ankle_pitch", "side": "left"},
-        "c": {"role": "arm_1_joint", "side": "left"},
-    }
-    gains = pd_gains(roles, {"knee": PDGain(3e4, 300.0)})
-    assert gains["a"] == PDGain(3e4, 300.0)  # the spec's override
-    assert gains["b"] == NOTES_GAINS_BY_ROLE["ankle"]  # longest key contained in the role
-    assert gains["c"] == FALLBACK_GAIN

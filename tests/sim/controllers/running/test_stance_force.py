@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from runpattern.sim.backend import BaseState
-from runpattern.sim.controllers.stabilised_estimate import StateEstimator, rotation_from_xyzw
-from runpattern.sim.controllers.stance_force import (
+from runpattern.sim.controllers.running.estimate import StateEstimator, rotation_from_xyzw
+from runpattern.sim.controllers.running.stance_force import (
     SoleLimits,
     clip_moment_to_sole,
     clip_to_friction_cone,
@@ -19,7 +19,7 @@ from runpattern.sim.controllers.stance_force import (
     tilt_for_moment,
 )
 
-ROBOT_YAML = Path(__file__).resolve().parents[2] / "robots" / "hrp1" / "robot.yaml"
+ROBOT_YAML = Path(__file__).resolve().parents[4] / "robots" / "hrp1" / "robot.yaml"
 LIMITS = SoleLimits(
     half_length_m=0.1, half_width_m=0.05, friction_coefficient=0.5, torsion_radius_m=0.04
 )

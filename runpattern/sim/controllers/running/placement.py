@@ -25,8 +25,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from runpattern.pattern.running import RunningSolution
+from runpattern.side import Side
 
-__all__ = ["PlacementPlanner", "TouchdownPrediction"]
+from .estimate import MeasuredState
+from .phases import LegPhases
+
+__all__ = ["PlacementPlanner", "TouchdownPrediction", "predict_touchdown"]
 
 FloatArray = NDArray[np.float64]
 
@@ -100,19 +104,22 @@ class PlacementPlanner:
         return self.speed_scale * p.speed_m_s * ramp
 
     def takeoff_state(
-        self, com_rel_foot_m: FloatArray, com_velocity_m_s: FloatArray, tau_s: float
+        self,
+        com_rel_foot_m: FloatArray,
+        com_velocity_m_s: FloatArray,
+        time_since_touchdown_s: float,
     ) -> tuple[FloatArray, FloatArray]:
         """Predicted horizontal takeoff state from a support state (eq. 13, linear in (x, ẋ)).
 
         Args:
             com_rel_foot_m: CoM minus stance sole (x, y) in [m].
             com_velocity_m_s: CoM velocity (x, y) in [m/s].
-            tau_s: Time since touchdown in [s].
+            time_since_touchdown_s: Time since touchdown in [s].
 
         Returns:
             (position rel. foot, velocity) at takeoff, each (2,), in [m] and [m/s].
         """
-        k = min(max(round(tau_s / self.dt_s), 0), self._to_takeoff.shape[0] - 1)
+        k = min(max(round(time_since_touchdown_s / self.dt_s), 0), self._to_takeoff.shape[0] - 1)
         m = self._to_takeoff[k]
         position = m[0, 0] * com_rel_foot_m + m[0, 1] * com_velocity_m_s
         velocity = m[1, 0] * com_rel_foot_m + m[1, 1] * com_velocity_m_s
@@ -129,21 +136,21 @@ class PlacementPlanner:
         return max((com_vertical_velocity_m_s + math.sqrt(disc)) / g, MIN_FLIGHT_S)
 
     def offsets_m(
-        self, takeoff_velocity_xy_m_s: FloatArray, desired_speed_m_s: float, landing_side: int
+        self, takeoff_velocity_xy_m_s: FloatArray, desired_speed_m_s: float, landing_side: Side
     ) -> FloatArray:
         """Touchdown offsets (x_i', y_i') of the mass relative to the next foot in [m].
 
         Args:
             takeoff_velocity_xy_m_s: (ẋ_f, ẏ_f) in [m/s].
             desired_speed_m_s: ẋ_d in [m/s].
-            landing_side: +1 when the next foot is the left one, −1 the right one.
+            landing_side: The side of the next foot (its lateral sign enters the law).
         """
         x = self.solution.sagittal.placement_m(float(takeoff_velocity_xy_m_s[0]), desired_speed_m_s)
         lateral = self.solution.lateral
         phi21, phi22 = lateral.transition_matrix[1]
         vy = float(takeoff_velocity_xy_m_s[1])
         symmetric = -(1.0 + phi22) / phi21 * vy
-        feedback = -lateral.gain_m_per_m_s * (vy - landing_side * lateral.speed_m_s)
+        feedback = -lateral.gain_m_per_m_s * (vy - landing_side.lateral_sign * lateral.speed_m_s)
         return np.array([x, symmetric + self.lateral_feedback_sign * feedback])
 
     def predict_from_flight(
@@ -151,7 +158,7 @@ class PlacementPlanner:
         com_in_world: FloatArray,
         com_velocity_in_world: FloatArray,
         desired_speed_m_s: float,
-        landing_side: int,
+        landing_side: Side,
     ) -> TouchdownPrediction:
         """Touchdown prediction in flight (ballistic CoM)."""
         t_fl = self.flight_time_s(float(com_in_world[2]), float(com_velocity_in_world[2]))
@@ -164,9 +171,9 @@ class PlacementPlanner:
         com_in_world: FloatArray,
         com_velocity_in_world: FloatArray,
         stance_foot_in_world: FloatArray,
-        tau_s: float,
+        time_since_touchdown_s: float,
         desired_speed_m_s: float,
-        landing_side: int,
+        landing_side: Side,
     ) -> TouchdownPrediction:
         """Touchdown prediction during the other foot's support: pendulum, then flight.
 
@@ -175,9 +182,11 @@ class PlacementPlanner:
         """
         v = self.solution.vertical
         rel, vel = self.takeoff_state(
-            com_in_world[:2] - stance_foot_in_world[:2], com_velocity_in_world[:2], tau_s
+            com_in_world[:2] - stance_foot_in_world[:2],
+            com_velocity_in_world[:2],
+            time_since_touchdown_s,
         )
-        remaining = max(v.support_time_s - tau_s, 0.0)
+        remaining = max(v.support_time_s - time_since_touchdown_s, 0.0)
         takeoff_com = np.array([*(stance_foot_in_world[:2] + rel), self.touchdown_com_height_m])
         takeoff_vel = np.array([vel[0], vel[1], v.takeoff_speed_m_s])
         prediction = self.predict_from_flight(
@@ -191,7 +200,7 @@ class PlacementPlanner:
         )
 
     def predict_later(
-        self, first: TouchdownPrediction, desired_speed_m_s: float, landing_side: int
+        self, first: TouchdownPrediction, desired_speed_m_s: float, landing_side: Side
     ) -> TouchdownPrediction:
         """The touchdown after ``first``: one nominal support and flight later, same velocity."""
         p = self.solution.problem
@@ -212,7 +221,7 @@ class PlacementPlanner:
         com_in_world: FloatArray,
         com_velocity_in_world: FloatArray,
         desired_speed_m_s: float,
-        landing_side: int,
+        landing_side: Side,
     ) -> TouchdownPrediction:
         g = self.solution.problem.gravity_m_s2
         com_td = com_in_world + com_velocity_in_world * flight_s
@@ -220,3 +229,38 @@ class PlacementPlanner:
         offsets = self.offsets_m(com_velocity_in_world[:2], desired_speed_m_s, landing_side)
         foot = np.array([com_td[0] - offsets[0], com_td[1] - offsets[1], 0.0])
         return TouchdownPrediction(flight_s, com_td, foot, com_velocity_in_world.copy())
+
+
+def predict_touchdown(
+    planner: PlacementPlanner,
+    side: Side,
+    t: float,
+    state: MeasuredState,
+    phases: LegPhases,
+    liftoff_s: tuple[float, float],
+) -> TouchdownPrediction:
+    """The next touchdown of the foot of ``side``: after the other's support or landing.
+
+    In flight the foot that lifted first lands next; the other (trailing) foot
+    lands one support and one flight later, with the same velocity to first order.
+
+    Args:
+        planner: The placement laws.
+        side: The swinging foot.
+        t: Time in [s].
+        state: The measured state.
+        phases: Both legs' phases.
+        liftoff_s: Last liftoff time in [s] of the (left, right) foot.
+    """
+    other = side.other
+    speed = planner.desired_speed_m_s(phases.step_index)
+    com, velocity = state.com_in_world, state.com_velocity_in_world
+    if phases.in_stance(other):
+        return planner.predict_from_support(
+            com, velocity, state.sole_position_in_world[other.index],
+            phases.time_since_touchdown_s(other, t), speed, side,
+        )  # fmt: skip
+    if liftoff_s[side.index] <= liftoff_s[other.index]:
+        return planner.predict_from_flight(com, velocity, speed, side)
+    first = planner.predict_from_flight(com, velocity, speed, other)
+    return planner.predict_later(first, speed, side)

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from runpattern.errors import SimulationError
-from runpattern.sim.controllers.stabilised_swing import SwingLeg, SwingSettings, SwingTarget
-from runpattern.sim.controllers.swing_planner import HermitePoint, advance, hermite
+from runpattern.sim.controllers.running.swing import SwingLeg, SwingSettings, SwingTarget
+from runpattern.sim.controllers.running.swing_planner import HermitePoint, advance, hermite
 
-ROBOT_YAML = Path(__file__).resolve().parents[2] / "robots" / "hrp1" / "robot.yaml"
+ROBOT_YAML = Path(__file__).resolve().parents[4] / "robots" / "hrp1" / "robot.yaml"
 P0, V0 = np.array([-0.3, 0.1]), np.array([-3.3, 0.2])
 P1, V1 = np.array([0.28, 0.12]), np.array([-1.6, -0.1])
 DURATION_S = 0.42

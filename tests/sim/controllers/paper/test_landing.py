@@ -12,9 +12,9 @@ from runpattern.pattern.trajectory import Phase
 from runpattern.robot.model import RobotModel
 from runpattern.sim.backend import BaseState, ContactReading, FootContacts
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.landing import LandingModification, landing_table
+from runpattern.sim.controllers.paper.landing import LandingModification, landing_table
 
-ROBOT = Path(__file__).resolve().parents[3] / "robots" / "hrp1" / "robot.yaml"
+ROBOT = Path(__file__).resolve().parents[4] / "robots" / "hrp1" / "robot.yaml"
 G = 9.81
 AIR = FootContacts(ContactReading(0.0, False), ContactReading(0.0, False))
 

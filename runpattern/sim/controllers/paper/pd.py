@@ -1,17 +1,14 @@
 """The paper's faithful controller: independent joint PD on the IK references (eq. 23).
 
 τ = k_p (θ_d − θ) + k_v (θ̇_d − θ̇), per joint, with (θ_d, θ̇_d) from inverse
-kinematics of the pattern. Gains are chosen per joint *role* (hip pitch, knee,
-...) because one damping value for every joint fails: kv must stay below about
-I/dt for each joint's own inertia or the light distal joints chatter
-(simulation notes, "Control").
+kinematics of the pattern. The gains come per joint from
+:func:`~runpattern.sim.controllers.gains.resolve_gains` (by role, see
+docs/controller.md, "Gains").
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -19,81 +16,17 @@ from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
 
-from ..backend import BaseState, FootContacts
-from .base import Controller, JointReferences
+from ...backend import BaseState, FootContacts
+from ..base import Controller, JointReferences
+from ..gains import PDGain
 from .landing import LandingModification, landing_table
 
 if TYPE_CHECKING:
     from runpattern.kinematics.leg_ik import LegIK
 
-__all__ = ["NOTES_GAINS_BY_ROLE", "PDGain", "PaperPDController", "gains_by_joint"]
+__all__ = ["PaperPDController"]
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class PDGain:
-    """Gains of one joint.
-
-    Attributes:
-        kp_Nm_rad: Stiffness in [N·m/rad].
-        kv_Nms_rad: Damping in [N·m·s/rad].
-    """
-
-    kp_Nm_rad: float
-    kv_Nms_rad: float
-
-
-NOTES_GAINS_BY_ROLE: Mapping[str, PDGain] = MappingProxyType(
-    {
-        # Gains that held a 117 kg humanoid (simulation notes, "Control").
-        "hip_roll": PDGain(1e4, 100.0),
-        "hip_pitch": PDGain(1e4, 100.0),
-        "knee": PDGain(1e4, 100.0),
-        "hip_yaw": PDGain(5e3, 10.0),
-        "ankle": PDGain(2e3, 4.0),
-        # Not in the notes: arms (about 5 kg each) and trunk joints, kv well under I/dt.
-        "shoulder": PDGain(1e3, 10.0),
-        "elbow": PDGain(5e2, 5.0),
-        "wrist": PDGain(1e2, 1.0),
-        "waist": PDGain(5e3, 50.0),
-        "chest": PDGain(5e3, 50.0),
-        "neck": PDGain(1e2, 1.0),
-        "gripper": PDGain(5e1, 0.5),
-    }
-)
-"""Default gains per joint role; a joint takes the role whose key its name contains."""
-
-
-def gains_by_joint(
-    joint_names: Sequence[str],
-    gains_by_role: Mapping[str, PDGain] = NOTES_GAINS_BY_ROLE,
-    fallback: PDGain | None = None,
-) -> dict[str, PDGain]:
-    """Assign each joint the gains of the longest role key contained in its name.
-
-    Args:
-        joint_names: Actuated joints, e.g. ``l_hip_pitch``.
-        gains_by_role: Gains per role key, e.g. ``{"hip_pitch": PDGain(1e4, 100)}``.
-        fallback: Gains of a joint whose name contains no role key; None refuses it.
-
-    Raises:
-        SimulationError: A joint's name contains no role key and there is no fallback
-            (the valid roles are listed).
-    """
-    roles = sorted(gains_by_role, key=len, reverse=True)
-    assigned: dict[str, PDGain] = {}
-    for name in joint_names:
-        role = next((r for r in roles if r in name.lower()), None)
-        if role is None and fallback is not None:
-            assigned[name] = fallback
-            continue
-        if role is None:
-            raise SimulationError(
-                f"joint {name!r} matches no gain role; valid roles: {sorted(gains_by_role)}"
-            )
-        assigned[name] = gains_by_role[role]
-    return assigned
 
 
 class PaperPDController(Controller):

@@ -14,8 +14,9 @@ from runpattern.sim.backend import (
     SoleRectangle,
 )
 from runpattern.sim.controllers.base import Controller, JointReferences
-from runpattern.sim.controllers.paper_pd import PaperPDController, gains_by_joint
-from runpattern.sim.controllers.walk_stabiliser import (
+from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.paper import PaperPDController
+from runpattern.sim.controllers.walking import (
     LegJoints,
     WalkStabiliser,
     WalkStabiliserSettings,
@@ -25,7 +26,7 @@ from runpattern.sim.loop import simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
 from runpattern.sim.zmp import centre_of_pressure
 
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = Path(__file__).resolve().parents[4]
 HRP1_SOLE = SoleRectangle(0.0, 0.0, 0.12, 0.07)  # 0.24 × 0.14 m box under the ankle
 JOINTS = (
     "l_hip_roll", "l_hip_pitch", "l_ankle_pitch", "l_ankle_roll",
@@ -199,7 +200,11 @@ def test_ankle_pitch_torque_sets_the_cop_as_the_bound_assumes(make_biped, crouch
     backend = make_biped(rotors=True)
     q, height = crouch()
     refs = JointReferences.constant(backend.joint_names, q, (0.0, 0.0, height + 1e-3), 1.5, 1e-3)
-    controller = _Pushed(PaperPDController(gains_by_joint(backend.joint_names)), backend, 20.0)
+    controller = _Pushed(
+        PaperPDController(resolve_gains({name: name for name in backend.joint_names})),
+        backend,
+        20.0,
+    )
     log = simulate(backend, controller, refs).log
     last = log.iloc[-1]
     for foot, (side, points) in enumerate(

@@ -23,9 +23,10 @@ from numpy.typing import NDArray
 from runpattern.errors import ReachError
 from runpattern.kinematics.leg_ik import LegIK, axes_meet
 
+from .placement import TouchdownPrediction
 from .swing_planner import HermitePoint, advance
 
-__all__ = ["SwingLeg", "SwingSettings", "SwingTarget"]
+__all__ = ["SwingLeg", "SwingSettings", "SwingTarget", "swing_target"]
 
 FloatArray = NDArray[np.float64]
 
@@ -268,3 +269,33 @@ class SwingLeg:
             except ReachError:
                 target = self._hip_in_body + REACH_SHRINK * (target - self._hip_in_body)
         return self._q_ref.copy()
+
+
+def swing_target(
+    prediction: TouchdownPrediction,
+    com_in_world: FloatArray,
+    origin_in_world: FloatArray,
+    relative_to_pelvis: bool,
+    touchdown_relative_speed_ratio: float,
+) -> SwingTarget:
+    """Where and how the swing foot should land, from the predicted touchdown.
+
+    Args:
+        prediction: The foot's predicted touchdown.
+        com_in_world: The measured CoM (3,) in [m].
+        origin_in_world: The planning origin now (3,) in [m]: the pelvis, or the world origin.
+        relative_to_pelvis: Whether the swing is planned relative to the pelvis.
+        touchdown_relative_speed_ratio: Horizontal foot velocity at touchdown relative
+            to the pelvis, as a multiple of the CoM velocity.
+    """
+    if relative_to_pelvis:
+        # The pelvis keeps its offset from the CoM through the flight.
+        origin_td = prediction.com_at_touchdown_in_world - (com_in_world - origin_in_world)
+    else:
+        origin_td = origin_in_world
+    ratio = touchdown_relative_speed_ratio
+    velocity = prediction.takeoff_velocity_in_world[:2]
+    relative = ratio * velocity if relative_to_pelvis else (1 + ratio) * velocity
+    return SwingTarget(
+        prediction.time_to_touchdown_s, prediction.foot_in_world, origin_td, relative
+    )

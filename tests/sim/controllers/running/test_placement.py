@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from runpattern.pattern.running import RunningProblem, RunningSolution
-from runpattern.sim.controllers.placement import PlacementPlanner
+from runpattern.side import Side
+from runpattern.sim.controllers.running.placement import PlacementPlanner
 
 OFFSET_M = 0.27
 DT_S = 1e-3
@@ -31,15 +32,15 @@ def planner(solution: RunningSolution) -> PlacementPlanner:
 
 def test_sagittal_offset_is_eq_14_by_hand(planner: PlacementPlanner) -> None:
     # x_i' = −(T_s/2)·ẋ_f − k(ẋ_f − ẋ_d) = −0.09·3.0 − 0.24·(3.0 − 3.3) = −0.198 m.
-    offsets = planner.offsets_m(np.array([3.0, 0.0]), 3.3, landing_side=1)
+    offsets = planner.offsets_m(np.array([3.0, 0.0]), 3.3, landing_side=Side.LEFT)
     assert offsets[0] == pytest.approx(-0.198, abs=1e-12)
 
 
 def test_lateral_offsets_keep_the_symmetric_orbit(planner: PlacementPlanner, solution) -> None:
     lateral = solution.lateral
     # Leaving the right foot moving left at +v, the mass lands d inside the left foot (y_i = −d).
-    left = planner.offsets_m(np.array([3.3, lateral.speed_m_s]), 3.3, landing_side=1)
-    right = planner.offsets_m(np.array([3.3, -lateral.speed_m_s]), 3.3, landing_side=-1)
+    left = planner.offsets_m(np.array([3.3, lateral.speed_m_s]), 3.3, landing_side=Side.LEFT)
+    right = planner.offsets_m(np.array([3.3, -lateral.speed_m_s]), 3.3, landing_side=Side.RIGHT)
     assert left[1] == pytest.approx(-lateral.inset_m, abs=1e-12)
     assert right[1] == pytest.approx(lateral.inset_m, abs=1e-12)
 
@@ -49,8 +50,8 @@ def test_lateral_feedback_places_the_foot_further_out_when_faster(solution) -> N
     flipped = PlacementPlanner(solution, OFFSET_M, DT_S, lateral_feedback_sign=-1.0)
     v = solution.lateral.speed_m_s
     slope = (
-        planner.offsets_m(np.array([0.0, v + 0.1]), 0.0, 1)[1]
-        - planner.offsets_m(np.array([0.0, v]), 0.0, 1)[1]
+        planner.offsets_m(np.array([0.0, v + 0.1]), 0.0, Side.LEFT)[1]
+        - planner.offsets_m(np.array([0.0, v]), 0.0, Side.LEFT)[1]
     ) / 0.1
     phi21, phi22 = solution.dynamics.transition_matrix[1]
     k_y = solution.lateral.gain_m_per_m_s
@@ -58,8 +59,8 @@ def test_lateral_feedback_places_the_foot_further_out_when_faster(solution) -> N
     assert slope == pytest.approx(-(1 + phi22) / phi21 - k_y, rel=1e-9)
     assert slope < 0.0
     flipped_slope = (
-        flipped.offsets_m(np.array([0.0, v + 0.1]), 0.0, 1)[1]
-        - flipped.offsets_m(np.array([0.0, v]), 0.0, 1)[1]
+        flipped.offsets_m(np.array([0.0, v + 0.1]), 0.0, Side.LEFT)[1]
+        - flipped.offsets_m(np.array([0.0, v]), 0.0, Side.LEFT)[1]
     ) / 0.1
     assert flipped_slope == pytest.approx(-(1 + phi22) / phi21 + k_y, rel=1e-9)
 
@@ -98,8 +99,8 @@ def test_ballistic_flight_time_by_hand(planner: PlacementPlanner) -> None:
 def test_predicted_foot_lands_at_the_placement_offset(planner: PlacementPlanner) -> None:
     com = np.array([1.0, 0.02, planner.touchdown_com_height_m + 0.01])
     velocity = np.array([3.2, 0.22, 0.1])
-    prediction = planner.predict_from_flight(com, velocity, 3.3, landing_side=1)
-    offsets = planner.offsets_m(velocity[:2], 3.3, 1)
+    prediction = planner.predict_from_flight(com, velocity, 3.3, landing_side=Side.LEFT)
+    offsets = planner.offsets_m(velocity[:2], 3.3, Side.LEFT)
     np.testing.assert_allclose(
         prediction.com_at_touchdown_in_world[:2] - prediction.foot_in_world[:2], offsets, atol=1e-12
     )

@@ -50,8 +50,8 @@ from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
 
-from ..backend import BaseState, ContactReading, FootContacts, SoleRectangle
-from .base import Controller, JointReferences
+from ...backend import BaseState, ContactReading, FootContacts, SoleRectangle
+from ..base import Controller, JointReferences
 
 __all__ = [
     "LegJoints",

@@ -17,10 +17,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
-from runpattern.robot.description import SIDES
 from runpattern.robot.model import BASE_NV, RobotModel, import_pinocchio
+from runpattern.side import SIDES
 
-from ..backend import BaseState
+from ...backend import BaseState
 
 __all__ = ["MeasuredState", "StateEstimator", "rotation_from_xyzw"]
 
@@ -105,12 +105,13 @@ class StateEstimator:
         # to_model[i]: pinocchio index of array joint i.
         self.to_model = np.array([robot.joint_index(n) for n in joint_names])
         self.leg_array_indices = tuple(
-            np.array([joint_names.index(n) for n in robot.leg(side).joint_names]) for side in SIDES
+            np.array([joint_names.index(n) for n in robot.leg(side.value).joint_names])
+            for side in SIDES
         )
         self._leg_columns = tuple(
             BASE_NV + self.to_model[indices] for indices in self.leg_array_indices
         )
-        self._sole_ids = tuple(robot.frame_id(robot.sole_frame(side)) for side in SIDES)
+        self._sole_ids = tuple(robot.frame_id(robot.sole_frame(side.value)) for side in SIDES)
         self._q = robot.zero_configuration()
         self._v = np.zeros(robot.model.nv)
         self._zero_acceleration = np.zeros(robot.model.nv)

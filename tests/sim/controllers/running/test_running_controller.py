@@ -12,7 +12,7 @@ from runpattern.errors import SimulationError
 from runpattern.pattern.running import RunningProblem, generate_running_pattern
 from runpattern.pattern.trajectory import Pattern
 
-ROBOT_DIR = Path(__file__).resolve().parents[2] / "robots" / "hrp1"
+ROBOT_DIR = Path(__file__).resolve().parents[4] / "robots" / "hrp1"
 START_S = 0.5
 REFERENCE_S = 0.6
 RUN_S = 1.6
@@ -55,17 +55,28 @@ def hopping():
         base_velocity_ref_in_world=trajectory.base_velocity_in_world,
         phase=pattern.phase[:n],
     )
-    return robot, solution, references
+    return robot, solution, pattern, references
+
+
+def _controller(hopping, options=None):
+    from runpattern.sim.controllers.gains import resolve_gains
+    from runpattern.sim.controllers.running import RUNNING_GAINS_BY_ROLE, StabilisedController
+    from runpattern.sim.joint_roles import role_of_each_joint
+
+    robot, solution, pattern, references = hopping
+    roles = role_of_each_joint(robot.description, references.joint_names)
+    gains = resolve_gains(roles, RUNNING_GAINS_BY_ROLE)
+    return StabilisedController(robot, solution, pattern, gains, options)
 
 
 @pytest.mark.parametrize("with_rotors", [True, False], ids=["rotors", "no_rotors"])
 def test_hops_in_place_without_falling(hopping, with_rotors: bool) -> None:
     from runpattern.sim.backend import robot_load_spec
-    from runpattern.sim.controllers.stabilised import StabilisedController, StabilisedOptions
+    from runpattern.sim.controllers.running import StabilisedOptions
     from runpattern.sim.loop import simulate
     from runpattern.sim.pybullet_backend import PybulletBackend
 
-    robot, solution, references = hopping
+    robot, _, _, references = hopping
     backend = PybulletBackend()
     try:
         backend.load_robot(
@@ -78,7 +89,7 @@ def test_hops_in_place_without_falling(hopping, with_rotors: bool) -> None:
         )
         # The controller compensates the rotors only where the simulator has them.
         options = StabilisedOptions(armature_scale=1.0 if with_rotors else 0.0)
-        controller = StabilisedController(robot, solution, options)
+        controller = _controller(hopping, options)
         result = simulate(backend, controller, references, duration_s=RUN_S)
     finally:
         backend.close()
@@ -95,36 +106,27 @@ def test_hops_in_place_without_falling(hopping, with_rotors: bool) -> None:
 
 
 def test_references_must_be_on_the_step_grid(hopping) -> None:
-    from runpattern.sim.controllers.stabilised import StabilisedController
-
-    robot, solution, references = hopping
+    references = hopping[3]
     with pytest.raises(SimulationError, match="resample"):
-        StabilisedController(robot, solution).reset(references, 5e-4)
+        _controller(hopping).reset(references, 5e-4)
 
 
-def test_tabulated_arm_swing_matches_eq_24(hopping) -> None:
-    from runpattern.kinematics.arm_swing import ArmSwing
-    from runpattern.sim.controllers.stabilised import _ArmTable
+def test_every_joint_needs_a_gain(hopping) -> None:
+    from runpattern.sim.controllers.running import StabilisedController
 
-    robot, _, references = hopping
-    arm = ArmSwing.from_robot(robot, "left", references.q_ref_rad[0])
-    table = _ArmTable.from_arm(arm, joint=0)
-    displacements = np.linspace(-0.3, 0.3, 7)
-    direct = arm.swing_angles_rad(displacements, np.zeros(7))
-    tabulated = [table.angle_rad(d) for d in displacements]
-    # Linear interpolation on a 401-point table: error below 1e-4 rad.
-    np.testing.assert_allclose(tabulated, direct, atol=1e-4)
-    # Beyond the reach the angle is held at the reach's end, not extrapolated.
-    assert table.angle_rad(10.0) == pytest.approx(table.angle_rad_table[-1])
+    robot, solution, pattern, references = hopping
+    controller = StabilisedController(robot, solution, pattern, {})
+    with pytest.raises(SimulationError, match="no PD gains"):
+        controller.reset(references, references.dt_s)
 
 
 def test_slip_damping_acts_only_on_the_sole_motion(hopping) -> None:
     from runpattern.sim.backend import BaseState
-    from runpattern.sim.controllers.stabilised import StabilisedController
-    from runpattern.sim.controllers.stance_force import planted_leg_rates
+    from runpattern.sim.controllers.running.stance import slip_damping_torques_Nm
+    from runpattern.sim.controllers.running.stance_force import planted_leg_rates
 
-    robot, solution, references = hopping
-    controller = StabilisedController(robot, solution)
+    robot, _, _, references = hopping
+    controller = _controller(hopping)
     controller.reset(references, references.dt_s)
     estimator = controller._estimator
     leg = estimator.leg_array_indices[0]
@@ -141,16 +143,16 @@ def test_slip_damping_acts_only_on_the_sole_motion(hopping) -> None:
     state = estimator.measure(base, q, dq)
     _, v = estimator.configuration(base, q, dq)
     dq[leg] = planted_leg_rates(state.leg_jacobians[0], state.base_jacobians[0], v[:6])
-    # A planted sole: no damping torque (round-off, 1e-9 N·m).
-    np.testing.assert_allclose(controller._slip_damping(0, state, dq), 0.0, atol=1e-9)
-    slip = rng.normal(size=leg.size)
-    moving = dq.copy()
-    moving[leg] += slip
-    torque = controller._slip_damping(0, state, moving)
-    # A slipping sole: −rate·armature·(q̇ − q̇_planted), which takes power out.
     damping = (
         controller.options.stance_slip_damping_rate_1_s
         * robot.armature_kgm2[estimator.to_model[leg]]
     )
+    # A planted sole: no damping torque (round-off, 1e-9 N·m).
+    np.testing.assert_allclose(slip_damping_torques_Nm(state, 0, dq[leg], damping), 0.0, atol=1e-9)
+    slip = rng.normal(size=leg.size)
+    moving = dq.copy()
+    moving[leg] += slip
+    torque = slip_damping_torques_Nm(state, 0, moving[leg], damping)
+    # A slipping sole: −rate·armature·(q̇ − q̇_planted), which takes power out.
     np.testing.assert_allclose(torque, -damping * slip, rtol=1e-9)
     assert torque @ slip < 0.0

@@ -34,16 +34,15 @@ from numpy.typing import NDArray
 from runpattern.errors import ReachError
 from runpattern.kinematics.leg_ik import LegIK
 from runpattern.pattern.trajectory import Phase
+from runpattern.side import SIDES, Side
 
-from ..backend import BaseState, FootContacts
-from .base import JointReferences
+from ...backend import BaseState, FootContacts
+from ..base import JointReferences
 
 __all__ = ["LandingModification", "LandingTable", "landing_table"]
 
 FloatArray = NDArray[np.float64]
-#: Sides in the order of :class:`FootContacts` (left, right).
-SIDES = ("left", "right")
-_SUPPORT_OF = {"left": Phase.LEFT_SUPPORT, "right": Phase.RIGHT_SUPPORT}
+_SUPPORT_OF = {Side.LEFT: Phase.LEFT_SUPPORT, Side.RIGHT: Phase.RIGHT_SUPPORT}
 
 
 @dataclass(frozen=True)
@@ -56,7 +55,7 @@ class LandingTable:
         sole_height_in_world: Planned sole height above the ground, (2, N) in [m].
         next_touchdown: Index of the next planned touchdown at or after each sample (N,);
             N where there is none.
-        next_side: Side index (0 left, 1 right) landing at that touchdown, (N,); −1 if none.
+        next_side: :attr:`Side.index` of the leg landing at that touchdown, (N,); −1 if none.
         base_height_ref: Planned body-frame height at each sample, (N,) in [m].
         com_minus_base_height: Planned CoM height minus body height, (N,) in [m].
         com_minus_base_rate: Its time derivative, (N,) in [m/s].
@@ -95,10 +94,10 @@ def landing_table(references: JointReferences, legs: Sequence[LegIK]) -> Landing
     next_side = np.full(n, -1, dtype=np.int64)
     phase = references.phase
     touchdowns = [
-        (k, s)
+        (k, side.index)
         for k in range(1, n)
-        for s, name in enumerate(SIDES)
-        if phase[k] == _SUPPORT_OF[name] and phase[k - 1] == Phase.FLIGHT
+        for side in SIDES
+        if phase[k] == _SUPPORT_OF[side] and phase[k - 1] == Phase.FLIGHT
     ]
     # The next touchdown at or after each sample.
     index = 0
@@ -126,7 +125,7 @@ class _Blend:
     """The return to the plan after a modified landing."""
 
     start_step: int
-    side: int
+    side: Side
     angles_rad: FloatArray
 
 
@@ -134,7 +133,7 @@ class _Blend:
 class _Flight:
     """The flight in progress: which leg lands, and the time shift of its replay."""
 
-    side: int
+    side: Side
     touchdown_index: int
     shift_s: float
 
@@ -186,13 +185,13 @@ class LandingModification:
 
     def _start_flight(self, k: int, t: float, base: BaseState) -> None:
         touchdown = int(self.table.next_touchdown[k])
-        side = int(self.table.next_side[k])
-        if side < 0:
+        index = int(self.table.next_side[k])
+        if index < 0:
             self._flight = None
             return
         landing_s = self._predicted_landing_s(k, t, base, touchdown)
         shift = landing_s - touchdown * self.dt_s
-        self._flight = _Flight(side, touchdown, shift)
+        self._flight = _Flight(Side.from_index(index), touchdown, shift)
         self.shifts_s.append(shift)
 
     def modify(
@@ -223,7 +222,7 @@ class LandingModification:
         flight = self._flight
         if flight is None:
             return self._blended(k, q_ref, dq_ref)
-        landed = (contacts.left, contacts.right)[flight.side].in_contact
+        landed = (contacts.left, contacts.right)[flight.side.index].in_contact
         if landed or k > flight.touchdown_index + round(abs(flight.shift_s) / self.dt_s) + 1:
             self._flight = None
             if self._previous is not None:
@@ -244,7 +243,7 @@ class LandingModification:
         if share >= 1.0:
             self._blend = None
             return q_ref, dq_ref
-        columns = list(self.legs[blend.side].chain.joint_indices)
+        columns = list(self.legs[blend.side.index].chain.joint_indices)
         q, dq = q_ref.copy(), dq_ref.copy()
         gap = q_ref[columns] - blend.angles_rad
         q[columns] = blend.angles_rad + share * gap
@@ -260,7 +259,7 @@ class LandingModification:
         q_ref: FloatArray,
         dq_ref: FloatArray,
     ) -> tuple[FloatArray, FloatArray]:
-        table, s = self.table, flight.side
+        table, s = self.table, flight.side.index
         shifted = min(max(round((t - flight.shift_s) / self.dt_s), 0), flight.touchdown_index)
         rotation_body = _rotation_from_xyzw(base.orientation_xyzw)
         position_body = np.asarray(base.position_in_world, dtype=float)

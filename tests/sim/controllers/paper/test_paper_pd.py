@@ -7,12 +7,8 @@ from scipy.optimize import brentq
 from runpattern.errors import SimulationError
 from runpattern.sim.backend import ContactReading, FootContacts, SimSettings
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.paper_pd import (
-    NOTES_GAINS_BY_ROLE,
-    PaperPDController,
-    PDGain,
-    gains_by_joint,
-)
+from runpattern.sim.controllers.gains import PDGain
+from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import InitialState, simulate
 
 NO_CONTACT = FootContacts(ContactReading(0.0, False), ContactReading(0.0, False))
@@ -45,19 +41,6 @@ def test_missing_gain_is_refused():
     controller = PaperPDController({"a": PDGain(1.0, 0.1)})
     with pytest.raises(SimulationError, match="'b'"):
         controller.reset(_references(np.zeros((2, 2)), np.zeros((2, 2))), 1e-3)
-
-
-def test_roles_pick_the_longest_matching_key():
-    gains = gains_by_joint(["l_hip_pitch", "r_hip_yaw", "l_ankle_roll", "r_knee"])
-    assert gains["l_hip_pitch"] == PDGain(1e4, 100.0)
-    assert gains["r_hip_yaw"] == PDGain(5e3, 10.0)
-    assert gains["l_ankle_roll"] == PDGain(2e3, 4.0)
-    assert gains["r_knee"] == NOTES_GAINS_BY_ROLE["knee"]
-
-
-def test_joint_without_role_lists_the_roles():
-    with pytest.raises(SimulationError, match="hip_pitch"):
-        gains_by_joint(["tail"])
 
 
 def test_pendulum_settles_where_pd_balances_gravity(make_pendulum, pendulum_inertia_kg_m2):
@@ -103,11 +86,3 @@ def test_pendulum_tracks_a_sine_reference(make_pendulum):
     late = log["t"] > 0.5
     error = (log["q_ref_hinge"] - log["q_hinge"])[late]
     assert np.max(np.abs(error)) < 4e-4
-
-
-def test_gains_by_joint_fallback_for_names_without_a_role() -> None:
-    table = {"knee": PDGain(1e4, 100.0)}
-    with pytest.raises(SimulationError, match="arm_1_joint"):
-        gains_by_joint(["knee", "arm_1_joint"], table)
-    gains = gains_by_joint(["knee", "arm_1_joint"], table, fallback=PDGain(5e2, 5.0))
-    assert gains["arm_1_joint"] == PDGain(5e2, 5.0) and gains["knee"] == PDGain(1e4, 100.0)

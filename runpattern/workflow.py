@@ -1,72 +1,73 @@
-"""From a spec to a simulated run: pattern → whole-body IK → references → pybullet.
+"""From a spec to a simulated run: pattern → whole-body IK → controller → pybullet.
 
-:func:`plan_simulation` does everything that can fail on bad input (the spec,
-the robot, reach and joint limits over the whole pattern) before any physics;
-:func:`run_plan` then simulates; :func:`summary_document` assembles the
-``summary.json`` contract. Nothing here writes files.
+The one module above the stages: :func:`plan_simulation` does everything that
+can fail on bad input (the spec, the robot, reach and joint limits over the
+whole pattern) before any physics; :func:`run_plan` builds the controller
+(:func:`~runpattern.sim.controllers.factory.build_controller`) and simulates;
+:func:`summary_document` assembles the ``summary.json`` contract. The spec's
+``sim:`` section reaches the sim layer only as
+:class:`~runpattern.sim.settings.SimulationSettings` (``SimSpec.to_settings``),
+and library errors that concern a key come back as "key = value" messages.
+Nothing here writes files.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from runpattern.errors import SpecError
+from runpattern.errors import SimulationError, SpecError
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
 from runpattern.kinematics.whole_body import JointTrajectory, WholeBodyKinematics
 from runpattern.pattern.gaits import GaitSolution, solve_gait
 from runpattern.pattern.trajectory import GaitKind, Pattern, Phase
 from runpattern.robot.actuators import ActuatorTable, load_actuator_table
-from runpattern.robot.description import SIDES, RobotDescription
 from runpattern.robot.model import RobotModel
-from runpattern.spec import GaitSpec, SimSpec
-
-from .backend import SimSettings, SoleRectangle, robot_load_spec
-from .controllers.base import Controller, JointReferences
-from .controllers.paper_pd import NOTES_GAINS_BY_ROLE, PaperPDController, PDGain
-from .controllers.walk_stabiliser import LegJoints, WalkStabiliser, WalkStabiliserSettings
-from .falls import FallDetector
-from .loop import LoopOptions, ProgressCallback, SimulationResult, simulate
-from .running_controller import stabilised_running_controller
-from .snapshots import CameraSettings
-from .zmp import ZmpReference, zmp_summary
+from runpattern.side import SIDES
+from runpattern.sim.backend import SoleRectangle, robot_load_spec
+from runpattern.sim.controllers.base import Controller, JointReferences
+from runpattern.sim.controllers.factory import (
+    ControllerInputs,
+    build_controller,
+    controller_gains,
+)
+from runpattern.sim.controllers.factory import uses_walk_stabiliser as _uses_walk_stabiliser
+from runpattern.sim.falls import FallDetector
+from runpattern.sim.joint_roles import joint_roles, role_of_each_joint
+from runpattern.sim.loop import LoopOptions, ProgressCallback, SimulationResult, simulate
+from runpattern.sim.settings import RunSettings, SimulationSettings
+from runpattern.sim.snapshots import CameraSettings
+from runpattern.sim.zmp import ZmpReference, zmp_summary
+from runpattern.spec import GaitSpec
 
 __all__ = [
     "GIF_FRAME_MS",
-    "LEG_ROLES",
     "SimulationPlan",
+    "build_plan_controller",
     "duration_s",
-    "joint_roles",
     "leg_lengths_m",
-    "pd_gains",
     "plan_simulation",
     "run_plan",
     "snapshot_times_s",
     "summary_document",
+    "target_reached_time_s",
     "uses_walk_stabiliser",
     "zmp_reference",
 ]
 
 FloatArray = NDArray[np.float64]
 
-#: Roles of the six leg joints in the kinematic order robot.yaml lists them.
-LEG_ROLES = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
-#: Gains of joints whose role matches no gain key (arms of third-party robots), eq. 23.
-FALLBACK_GAIN = PDGain(1e3, 10.0)
 #: Camera of the frames and GIF: a side view close enough to see the legs (Fig. 11).
 RUN_CAMERA = CameraSettings(width_px=480, height_px=360, distance_m=2.4, target_height_m=0.7)
 #: Length of the animated GIF at the end of the run, in [s].
 GIF_SPAN_S = 2.0
 #: Display time of a GIF frame in [ms]: 40 frames over 2 s play in real time.
 GIF_FRAME_MS = 50
-#: Side tokens stripped from a joint name to make its role (l_elbow → elbow).
-_SIDE_TOKEN = re.compile(r"(^(l|r|left|right)_)|(_(left|right)(?=_|$))", re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,7 @@ class SimulationPlan:
         solution: The solved gait and its pattern.
         trajectory: Whole-body joint references of the pattern.
         references: The same, as the controllers take them.
+        settings: The spec's ``sim:`` section as the sim layer's parameters.
     """
 
     spec: GaitSpec
@@ -90,57 +92,12 @@ class SimulationPlan:
     solution: GaitSolution
     trajectory: JointTrajectory
     references: JointReferences
+    settings: SimulationSettings
 
     @property
-    def sim(self) -> SimSpec:
-        """The spec's ``sim:`` section."""
-        return self.spec.sim
-
-
-def joint_roles(
-    description: RobotDescription, joint_names: Sequence[str]
-) -> dict[str, dict[str, str]]:
-    """Role and side of every actuated joint, for the report (crotch = hip_pitch, ...).
-
-    Leg joints take the canonical role of their place in the kinematic order;
-    any other joint is named by itself without its side token.
-    """
-    roles: dict[str, dict[str, str]] = {}
-    for leg in description.legs:
-        for joint, role in zip(leg.joint_names, LEG_ROLES, strict=True):
-            roles[joint] = {"role": role, "side": leg.side}
-    for joint in joint_names:
-        if joint not in roles:
-            side = _side_of(joint)
-            roles[joint] = {"role": _SIDE_TOKEN.sub("", joint).strip("_") or joint, "side": side}
-    return {joint: roles[joint] for joint in joint_names}
-
-
-def _side_of(joint: str) -> str:
-    lowered = joint.lower()
-    if lowered.startswith(("l_", "left_")) or "_left" in lowered:
-        return "left"
-    if lowered.startswith(("r_", "right_")) or "_right" in lowered:
-        return "right"
-    return "center"
-
-
-def pd_gains(
-    roles: Mapping[str, Mapping[str, str]], overrides: Mapping[str, PDGain]
-) -> dict[str, PDGain]:
-    """Per-joint PD gains: the notes' gains by role, overridden by the spec's.
-
-    A joint takes the gain whose key equals its role, else the longest key its
-    role contains (``ankle`` for ``ankle_pitch``), else FALLBACK_GAIN.
-    """
-    table = {**NOTES_GAINS_BY_ROLE, **overrides}
-    keys = sorted(table, key=len, reverse=True)
-    gains = {}
-    for joint, info in roles.items():
-        role = info["role"]
-        key = role if role in table else next((k for k in keys if k in role), None)
-        gains[joint] = table[key] if key is not None else FALLBACK_GAIN
-    return gains
+    def run_settings(self) -> RunSettings:
+        """How the run is stepped, logged and filmed."""
+        return self.settings.run
 
 
 def plan_simulation(
@@ -149,7 +106,7 @@ def plan_simulation(
     robot_path: Path | None,
     progress: ProgressCallback | None = None,
 ) -> SimulationPlan:
-    """Solve the gait and its joint references; check reach and limits.
+    """Solve the gait and its joint references; check reach, limits and the controller's gains.
 
     Raises:
         SpecError: The spec names no robot, or fails a cross-field check.
@@ -158,102 +115,94 @@ def plan_simulation(
     """
     if robot_path is None:
         raise SpecError("robot", None, "simulate needs a robot: add robot: path/to/robot.yaml")
+    settings = spec.sim.to_settings()
     robot = RobotModel.load(robot_path)
     description = robot.description
     actuators = None
     if description.actuators_path is not None:
         actuators = load_actuator_table(description.actuators_path, robot.joint_names)
-    if spec.sim.torque_limits and actuators is None:
+    if settings.run.torque_limits and actuators is None:
         raise SpecError("sim.torque_limits", True, "the robot description names no actuators")
     solution = solve_gait(spec, height_offset_m=description.pendulum.height_offset_m)
+    _check_gains(spec, settings, robot, solution.pattern.kind)
     trajectory = WholeBodyKinematics(robot).solve(solution.pattern, progress=progress)
     references = JointReferences.from_trajectory(trajectory, solution.pattern.phase)
-    return SimulationPlan(spec, spec_path, robot, actuators, solution, trajectory, references)
+    return SimulationPlan(
+        spec, spec_path, robot, actuators, solution, trajectory, references, settings
+    )
 
 
-def _controller(plan: SimulationPlan, sole: SoleRectangle | None = None) -> Controller:
-    """The spec's controller: the paper's PD, or the walking stabiliser around it.
+def _controller_inputs(plan: SimulationPlan, sole: SoleRectangle | None) -> ControllerInputs:
+    return ControllerInputs(
+        robot=plan.robot,
+        pattern=plan.solution.pattern,
+        joint_roles=role_of_each_joint(plan.robot.description, plan.references.joint_names),
+        gravity_m_s2=plan.solution.gravity_m_s2,
+        running=plan.solution.running,
+        sole=sole,
+    )
 
-    The stabiliser runs for ``controller: stabilised`` on a walk and needs ``sole``.
+
+def _check_gains(
+    spec: GaitSpec, settings: SimulationSettings, robot: RobotModel, gait: GaitKind
+) -> None:
+    """Refuse ``sim.gains`` keys that name no joint and no role, before the IK."""
+    roles = role_of_each_joint(robot.description, robot.joint_names)
+    try:
+        controller_gains(settings.controller, roles, gait)
+    except SimulationError as error:
+        keys = sorted(spec.sim.gains)
+        raise SpecError("sim.gains", keys, str(error)) from None
+
+
+def build_plan_controller(plan: SimulationPlan, sole: SoleRectangle | None = None) -> Controller:
+    """The plan's controller (:func:`~runpattern.sim.controllers.factory.build_controller`).
+
+    Args:
+        plan: The checked plan.
+        sole: The simulated feet's sole rectangle (the walking stabiliser needs it).
+
+    Raises:
+        SpecError: ``sim.controller`` cannot drive this gait as configured.
     """
-    if plan.sim.controller == "stabilised" and plan.solution.pattern.kind is GaitKind.RUN:
-        roles = joint_roles(plan.robot.description, plan.references.joint_names)
-        by_name = {joint: info["role"] for joint, info in roles.items()}
-        return stabilised_running_controller(
-            plan.robot,
-            plan.solution.running,
-            plan.sim,
-            joint_roles=by_name,
-            pattern=plan.solution.pattern,
-        )
-    roles = joint_roles(plan.robot.description, plan.references.joint_names)
-    overrides = {role: PDGain(g.kp, g.kv) for role, g in plan.sim.gains.items()}
-    legs = None
-    if plan.sim.landing_modification and plan.solution.pattern.kind is GaitKind.RUN:
-        legs = [make_leg_ik(plan.robot, side) for side in SIDES]
-    paper_pd = PaperPDController(
-        pd_gains(roles, overrides), landing_legs=legs, gravity_m_s2=plan.solution.gravity_m_s2
-    )
-    if not uses_walk_stabiliser(plan):
-        return paper_pd
-    if sole is None:
-        raise SpecError(
-            "sim.controller", plan.sim.controller, "the walking stabiliser needs the sole"
-        )
-    return WalkStabiliser(
-        paper_pd, _stabilised_legs(plan.robot.description), sole, _walk_settings(plan.sim)
-    )
+    try:
+        return build_controller(plan.settings.controller, _controller_inputs(plan, sole))
+    except SimulationError as error:
+        raise SpecError("sim.controller", plan.spec.sim.controller, str(error)) from None
 
 
 def uses_walk_stabiliser(plan: SimulationPlan) -> bool:
     """Whether the plan runs the walking stabiliser: ``controller: stabilised`` on a walk."""
-    return plan.sim.controller == "stabilised" and plan.solution.pattern.kind is GaitKind.WALK
-
-
-def _stabilised_legs(description: RobotDescription) -> list[LegJoints]:
-    """The (left, right) legs' hip roll, hip pitch, ankle pitch and ankle roll joints."""
-    legs = []
-    for leg in description.legs:
-        role = dict(zip(LEG_ROLES, leg.joint_names, strict=True))
-        legs.append(
-            LegJoints(role["hip_roll"], role["hip_pitch"], role["ankle_pitch"], role["ankle_roll"])
-        )
-    return legs
-
-
-def _walk_settings(sim: SimSpec) -> WalkStabiliserSettings:
-    return WalkStabiliserSettings(
-        cop_margin_m=sim.walk_cop_margin,
-        attitude_kp_Nm_rad=sim.walk_attitude_kp,
-        attitude_kv_Nms_rad=sim.walk_attitude_kv,
-        stance_ankle_kv_Nms_rad=sim.walk_ankle_kv,
-    )
+    return _uses_walk_stabiliser(plan.settings.controller.kind, plan.solution.pattern.kind)
 
 
 def snapshot_times_s(
-    sim: SimSpec, duration_s: float
+    settings: RunSettings, duration_s: float
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """(PNG frame times spread over the run, GIF frame times over its last GIF_SPAN_S), [s].
 
     Times are rounded to the step, so a snapshot is matched to its set exactly.
     """
-    frames = [duration_s * (i + 1) / (sim.snapshots + 1) for i in range(sim.snapshots)]
+    dt = settings.dt_s
+    frames = [duration_s * (i + 1) / (settings.snapshots + 1) for i in range(settings.snapshots)]
     gif_start = max(0.0, duration_s - GIF_SPAN_S)
     gif: list[float] = (
-        list(np.linspace(gif_start, duration_s - sim.dt, sim.gif_frames)) if sim.gif_frames else []
+        list(np.linspace(gif_start, duration_s - dt, settings.gif_frames))
+        if settings.gif_frames
+        else []
     )
-    on_grid = [tuple(round(t / sim.dt) * sim.dt for t in times) for times in (frames, gif)]
+    on_grid = [tuple(round(t / dt) * dt for t in times) for times in (frames, gif)]
     return on_grid[0], on_grid[1]
 
 
 def _options(plan: SimulationPlan, duration_s: float) -> LoopOptions:
-    sim = plan.sim
-    frames, gif = snapshot_times_s(sim, duration_s)
+    run = plan.run_settings
+    frames, gif = snapshot_times_s(run, duration_s)
     return LoopOptions(
-        record_every=max(1, round(1.0 / (sim.log_rate * sim.dt))),
+        record_every=run.record_every,
         snapshot_times_s=tuple(sorted({*frames, *gif})),
         camera=RUN_CAMERA,
-        torque_limits_Nm=_torque_limits(plan) if sim.torque_limits else None,
+        torque_limits_Nm=_torque_limits(plan) if run.torque_limits else None,
     )
 
 
@@ -271,8 +220,9 @@ def _torque_limits(plan: SimulationPlan) -> FloatArray:
 
 
 def duration_s(plan: SimulationPlan) -> float:
-    """Simulated time in [s]: the spec's, else the references' length."""
-    return plan.sim.duration if plan.sim.duration is not None else plan.references.duration_s
+    """Simulated time in [s]: the settings', else the references' length."""
+    duration = plan.run_settings.duration_s
+    return duration if duration is not None else plan.references.duration_s
 
 
 def leg_lengths_m(legs: Sequence[LegIK], q_rad: FloatArray) -> FloatArray:
@@ -298,13 +248,13 @@ def _with_leg_lengths(plan: SimulationPlan, result: SimulationResult) -> Simulat
     Columns leg_length_<side>[_ref] (measured and planned, [m]) and target_speed
     (the pattern's ramp, [m/s]).
     """
-    legs = [make_leg_ik(plan.robot, side) for side in SIDES]
+    legs = [make_leg_ik(plan.robot, side.value) for side in SIDES]
     log = result.log.copy()
     names = plan.references.joint_names
     for suffix, prefix in (("", "q_"), ("_ref", "q_ref_")):
         q = log[[f"{prefix}{name}" for name in names]].to_numpy(dtype=float)
         for side, lengths in zip(SIDES, leg_lengths_m(legs, q), strict=True):
-            log[f"leg_length_{side}{suffix}"] = lengths
+            log[f"leg_length_{side.value}{suffix}"] = lengths
     pattern = plan.solution.pattern
     log["target_speed"] = np.interp(
         log["t"].to_numpy(float), pattern.time_s, pattern.target_speed_m_s
@@ -317,32 +267,28 @@ def run_plan(plan: SimulationPlan, progress: ProgressCallback | None = None) -> 
 
     The log gains leg_length_left/right (and _ref) columns computed afterwards.
     """
-    from .pybullet_backend import PybulletBackend
+    from runpattern.sim.pybullet_backend import PybulletBackend
 
-    sim = plan.sim
-    settings = SimSettings(
-        dt_s=sim.dt,
-        lateral_friction=sim.friction,
-        solver_iterations=sim.solver_iterations,
-        gravity_m_s2=plan.solution.gravity_m_s2,
-    )
-    backend = PybulletBackend(settings)
+    run = plan.run_settings
+    backend = PybulletBackend(run.world(plan.solution.gravity_m_s2))
     try:
         backend.load_robot(
             robot_load_spec(
                 plan.robot.description,
                 plan.actuators,
                 joint_names=plan.references.joint_names,
-                with_rotors=sim.rotor_inertia,
+                with_rotors=run.rotor_inertia,
             )
         )
         duration = duration_s(plan)
         result = simulate(
             backend,
-            _controller(plan, backend.sole_rectangle() if uses_walk_stabiliser(plan) else None),
+            build_plan_controller(
+                plan, backend.sole_rectangle() if uses_walk_stabiliser(plan) else None
+            ),
             plan.references,
             duration_s=duration,
-            fall_detector=FallDetector(max_tilt_rad=sim.fall_tilt),
+            fall_detector=FallDetector(max_tilt_rad=run.fall_tilt_rad),
             options=_options(plan, duration),
             progress=progress,
             zmp_reference=zmp_reference(plan.solution.pattern),
@@ -396,8 +342,8 @@ def _steps_after(result: SimulationResult, t_s: float) -> int:
     log = result.log
     after = log["t"].to_numpy(float) >= t_s
     steps = 0
-    for side in ("left", "right"):
-        contact = log[f"contact_{side}"].to_numpy(bool)
+    for side in SIDES:
+        contact = log[f"contact_{side.value}"].to_numpy(bool)
         rises = np.flatnonzero(contact[1:] & ~contact[:-1]) + 1
         steps += int(np.count_nonzero(after[rises]))
     return steps
@@ -406,11 +352,12 @@ def _steps_after(result: SimulationResult, t_s: float) -> int:
 def summary_document(plan: SimulationPlan, result: SimulationResult) -> dict[str, object]:
     """The ``summary.json`` contents: the run's numbers and what produced them."""
     description = plan.robot.description
+    run, controller = plan.settings.run, plan.settings.controller
     target_s = target_reached_time_s(plan.solution.pattern)
     return {
         **result.summary.to_dict(),
         "gait": plan.solution.summary["gait"],
-        "mode": plan.sim.controller,
+        "mode": controller.kind.value,
         "spec": str(plan.spec_path),
         "robot": description.name,
         "robot_description": str(description.source_path),
@@ -418,10 +365,10 @@ def summary_document(plan: SimulationPlan, result: SimulationResult) -> dict[str
         "target_reached_time_s": target_s,
         "steps_after_target": _steps_after(result, target_s),
         "min_flight_time_after_target_s": min(_flights_after(result, target_s), default=0.0),
-        "friction": plan.sim.friction,
-        "rotor_inertia": plan.sim.rotor_inertia,
-        "landing_modification": plan.sim.landing_modification,
-        "torque_limits": plan.sim.torque_limits,
+        "friction": run.friction,
+        "rotor_inertia": run.rotor_inertia,
+        "landing_modification": controller.landing_modification,
+        "torque_limits": run.torque_limits,
         "arm_swing_gain": plan.spec.gait.arm_swing_gain,
         "joint_roles": joint_roles(description, plan.references.joint_names),
         **_walk_fields(plan, result),

@@ -1,0 +1,29 @@
+"""The stabilised running controller (``sim.controller: stabilised`` on a run), by concern.
+
+:mod:`.options` (switches, settings, gains), :mod:`.phases` (event-driven
+stance and swing), :mod:`.estimate` (the measured state through pinocchio),
+:mod:`.placement` (eq. 14 and the lateral law at the predicted touchdown),
+:mod:`.stance` and :mod:`.stance_force` (the stance wrench), :mod:`.swing`
+and :mod:`.swing_planner` (the swing leg), :mod:`.arms` (eq. 24), and
+:mod:`.controller`, which puts them together.
+"""
+
+from .controller import StabilisedController
+from .options import (
+    LIGHT_JOINT_GAINS,
+    RUNNING_GAINS_BY_ROLE,
+    ArmSwingMode,
+    StabilisedGains,
+    StabilisedOptions,
+)
+from .phases import LegMode
+
+__all__ = [
+    "LIGHT_JOINT_GAINS",
+    "RUNNING_GAINS_BY_ROLE",
+    "ArmSwingMode",
+    "LegMode",
+    "StabilisedController",
+    "StabilisedGains",
+    "StabilisedOptions",
+]

@@ -1,0 +1,433 @@
+"""The stabilised running controller: stance force control, measured foot placement, swing IK.
+
+This is not the paper's controller (that is :mod:`..paper.pd`, joint PD on the
+IK references, eq. 23); it is one that runs the HRP1-class robot at 3.3 m/s
+in pybullet, built from the paper's own laws (docs/controller.md, "The
+stabilised running controller", says what each part was measured to be worth):
+
+* Event-driven phases (:mod:`.phases`): a stance begins at the measured
+  touchdown and lasts T_support; the swing from liftoff.
+* Stance leg in force control, τ = −Jᵀ[F; M] at the sole centre
+  (:mod:`.stance`, :mod:`.stance_force`): vertical force on the paper's
+  sinusoid M(g + z̈_ref) (eqs 1–2) plus PD on the CoM height; horizontal force
+  along the foot-to-CoM line (eq. 11); trunk attitude by foot moments clipped to
+  the sole and friction, the remainder made by tilting the force.
+* Foot placement from the measured CoM velocity (eq. 14, lateral orbit law
+  with velocity feedback) at the predicted touchdown (:mod:`.placement`).
+* Swing leg on a path relative to the measured pelvis, IK, joint PD with a
+  gain ramp (:mod:`.swing`).
+* Arms: counter-swing, by eq. 24 (wrist x = k_arm · foot x, the paper) or by
+  shoulder pitch = gain × hip-pitch difference.
+
+Every joint also gets the generalised gravity g(q) of the links beyond it
+(pinocchio), since the legs (17 kg each) are not massless: without it the
+realised ground force exceeded the commanded one by about 12 %.
+
+The reflected rotor inertia N²·I_rotor of each geared joint (the paper's
+Section 3.1; ``robot.armature_kgm2``) is compensated from the start time on, as
+a share ``armature_scale`` of the model's (1 when the simulator models the
+rotors, 0 when it does not): the rotors' torque armature·q̈ in stance (sole
+planted) and in swing (the swing path's acceleration), and a stance slip
+damping towards the rates of a planted leg (docs/controller.md, "Rotor inertia").
+
+Before the pattern's start time (both feet down, the mass moving to the first
+support) the joints track the IK references by PD (eq. 23) with the
+feedforward −Jᵀ·W of the pattern's force M(g + a_ref), split between the feet
+by the lever rule.
+
+Every part is switchable through :class:`~.options.StabilisedOptions` (all on by default).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from numpy.typing import NDArray
+
+from runpattern.errors import SimulationError
+from runpattern.kinematics.arm_swing import ArmSwing, ArmSwingTable
+from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
+from runpattern.pattern.running import RunningSolution
+from runpattern.pattern.trajectory import Pattern
+from runpattern.robot.model import RobotModel
+from runpattern.side import SIDES, Side
+
+from ...backend import BaseState, FootContacts
+from ..base import Controller, JointReferences
+from ..gains import PDGain
+from .arms import ArmCounterSwing
+from .estimate import MeasuredState, StateEstimator
+from .options import ArmSwingMode, StabilisedGains, StabilisedOptions
+from .phases import LegMode, LegPhases, is_touchdown
+from .placement import PlacementPlanner, predict_touchdown
+from .stance import (
+    attitude_moment_Nm,
+    pendulum_wrench,
+    rotor_torques_Nm,
+    slip_damping_torques_Nm,
+    vertical_force_N,
+)
+from .stance_force import StanceWrench, joint_torques_from_wrench
+from .swing import SwingLeg, SwingSettings, SwingTarget, swing_target
+
+__all__ = ["GRID_TOLERANCE_S", "StabilisedController"]
+
+FloatArray = NDArray[np.float64]
+
+GRID_TOLERANCE_S = 1e-12
+"""Largest difference in [s] between the references' period and the control step."""
+
+
+class StabilisedController(Controller):
+    """Runs a humanoid on a running solution and its pattern, from the measured state.
+
+    Args:
+        robot: The robot model (pinocchio).
+        solution: The solved running problem (timing, α, ω, placement laws).
+        pattern: The solution's pattern (the planned force before the start time).
+        joint_gains: PD gains per joint name (swing legs, arms, double support), every
+            actuated joint, e.g. from :func:`~runpattern.sim.controllers.gains.resolve_gains`
+            on :data:`~.options.RUNNING_GAINS_BY_ROLE`.
+        options: Switches and settings.
+        gains: Height and attitude gains.
+    """
+
+    name = "stabilised"
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        solution: RunningSolution,
+        pattern: Pattern,
+        joint_gains: Mapping[str, PDGain],
+        options: StabilisedOptions | None = None,
+        gains: StabilisedGains | None = None,
+    ) -> None:
+        self.robot = robot
+        self.solution = solution
+        self.pattern = pattern
+        self.joint_gains: Mapping[str, PDGain] = dict(joint_gains)
+        self.options = options or StabilisedOptions()
+        self.gains = gains or StabilisedGains()
+        self._mass_kg = robot.total_mass_kg
+        self._offset_m = robot.description.pendulum.height_offset_m
+        self._limits = self.options.sole_limits()
+        self._iks = tuple(make_leg_ik(robot, side.value) for side in SIDES)
+        self.phases = LegPhases()
+        self._kp = np.zeros(0)
+        self._kv = np.zeros(0)
+
+    @property
+    def kp_Nm_rad(self) -> FloatArray:
+        """Joint PD stiffness (n,) in [N·m/rad] in the references' joint order (after reset)."""
+        return self._kp
+
+    @property
+    def kv_Nms_rad(self) -> FloatArray:
+        """Joint PD damping (n,) in [N·m·s/rad] in the references' joint order (after reset)."""
+        return self._kv
+
+    @property
+    def events(self) -> list[tuple[float, str, str]]:
+        """(time [s], side, "touchdown"/"liftoff") of every phase change, for analysis."""
+        return self.phases.events
+
+    # ------------------------------------------------------------------ reset
+
+    def reset(self, references: JointReferences, dt_s: float) -> None:
+        """Prepare a run: joint order, gains, posture, the start state of both legs."""
+        if abs(references.dt_s - dt_s) > GRID_TOLERANCE_S:
+            raise SimulationError(
+                f"references sampled every {references.dt_s} s, controller steps {dt_s} s: "
+                "resample them first"
+            )
+        self._dt_s = dt_s
+        self._names = references.joint_names
+        missing = [name for name in self._names if name not in self.joint_gains]
+        if missing:
+            raise SimulationError(
+                f"no PD gains for joints {missing}; given: {sorted(self.joint_gains)}"
+            )
+        self._estimator = StateEstimator(self.robot, self._names)
+        self._kp = np.array([self.joint_gains[name].kp_Nm_rad for name in self._names])
+        self._kv = np.array([self.joint_gains[name].kv_Nms_rad for name in self._names])
+        self._armature_kgm2 = self.robot.armature_kgm2[self._estimator.to_model]
+        self._posture = references.q_ref_rad[0].copy()
+        self._q_ref = references.q_ref_rad
+        self._dq_ref = references.dq_ref_rad_s
+        self._legs = self._estimator.leg_array_indices
+        leg_set = set(np.concatenate(self._legs).tolist())
+        self._others = np.array([i for i in range(len(self._names)) if i not in leg_set])
+        self._swings = tuple(
+            self._make_swing(indices, ik) for indices, ik in zip(self._legs, self._iks, strict=True)
+        )
+        self._arms = self._make_arms()
+        self.phases = LegPhases()
+        self._planner = PlacementPlanner(
+            self.solution,
+            self._offset_m,
+            dt_s,
+            self.options.speed_scale,
+            self.options.lateral_feedback_sign,
+        )
+
+    def _make_swing(self, indices: NDArray[np.int64], ik: LegIK) -> SwingLeg:
+        o = self.options
+        clearance = o.swing_clearance_m
+        if clearance is None:
+            clearance = self.solution.problem.swing_height_m
+        settings = SwingSettings(
+            clearance_m=clearance,
+            descent_s=o.swing_descent_s,
+            touchdown_vertical_speed_m_s=o.touchdown_vertical_speed_m_s,
+            min_horizon_s=o.min_swing_horizon_s,
+            relative_to_pelvis=o.swing_relative_to_pelvis,
+            match_velocity=o.swing_velocity_matching,
+            gain_ramp_s=o.gain_ramp_s,
+            lift_speed_m_s=o.lift_speed_m_s,
+        )
+        return SwingLeg(ik, settings, self._kp[indices], self._kv[indices])
+
+    def _make_arms(self) -> ArmCounterSwing | None:
+        """The arms' counter-swing, or None (no arms described, or switched off)."""
+        if self.robot.description.arms is None or self.options.arm_swing is ArmSwingMode.OFF:
+            return None
+        nominal = self._posture[self._estimator.to_model.argsort()]
+        to_array = {int(m): i for i, m in enumerate(self._estimator.to_model)}
+        arms = [ArmSwing.from_robot(self.robot, side.value, nominal) for side in SIDES]
+        return ArmCounterSwing(
+            self.options.arm_swing,
+            tuple(to_array[arm.joint_index] for arm in arms),
+            tuple(ArmSwingTable.from_arm(arm) for arm in arms),
+            self.options.arm_swing_scale * self.solution.problem.arm_swing_gain,
+            self.gains.arm_hip_gain,
+        )
+
+    # ------------------------------------------------------------------ step
+
+    def torques(
+        self,
+        t: float,
+        q: FloatArray,
+        dq: FloatArray,
+        base_state: BaseState,
+        contacts: FootContacts,
+    ) -> FloatArray:
+        """Joint torques (n,) in [N·m] for the coming step."""
+        state = self._estimator.measure(base_state, q, dq)
+        tau = np.zeros(len(self._names))
+        start_s = self.solution.problem.start_time_s
+        if t < start_s - 0.5 * self._dt_s:
+            self._double_support(t, state, q, dq, tau)
+        else:
+            if not self.phases.started:
+                self._begin_running(t, state, q)
+            self._update_phases(t, state, q, contacts)
+            self._single_support(t, state, q, dq, tau)
+        self._arm_torques(state, q, dq, tau)
+        return tau
+
+    # ------------------------------------------------------------------ phases
+
+    def _begin_running(self, t: float, state: MeasuredState, q: FloatArray) -> None:
+        """The pattern's first support (right foot) is half over at the start time."""
+        self.phases.started = True
+        self.phases.modes[Side.RIGHT] = LegMode.STANCE
+        self.phases.touchdown_s[Side.RIGHT] = t - 0.5 * self.solution.problem.support_time_s
+        self._lift(Side.LEFT, t, state, q)
+
+    def _update_phases(
+        self, t: float, state: MeasuredState, q: FloatArray, contacts: FootContacts
+    ) -> None:
+        phases = self.phases
+        support_s = self.solution.problem.support_time_s - self.options.liftoff_lead_s
+        for side in SIDES:
+            if phases.in_stance(side) and phases.time_since_touchdown_s(side, t) >= support_s:
+                self._lift(side, t, state, q)
+        readings = (contacts.left, contacts.right)
+        for side in SIDES:
+            swing = self._swings[side.index]
+            if not phases.in_stance(side) and is_touchdown(
+                readings[side.index],
+                t - swing.liftoff_s,
+                swing.time_to_touchdown_s,
+                self.options.touchdown_window_s,
+            ):
+                self._touch_down(side, t, state, q)
+
+    def _lift(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
+        leg = side.index
+        origin, origin_velocity = self._swing_origin(state)
+        self._swings[leg].lift_off(
+            t,
+            state.sole_position_in_world[leg],
+            state.sole_velocity_in_world[leg],
+            origin,
+            origin_velocity,
+            q[self._legs[leg]],
+        )
+        self.phases.lift(side, t)
+
+    def _touch_down(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
+        self.phases.touch_down(side, t)
+        if self.phases.in_stance(side.other):
+            self._lift(side.other, t, state, q)
+        self.phases.events.append((t, side.value, "touchdown"))
+
+    # ------------------------------------------------------------------ legs
+
+    def _single_support(
+        self, t: float, state: MeasuredState, q: FloatArray, dq: FloatArray, tau: FloatArray
+    ) -> None:
+        """After the start time: stance legs in force control, swing legs on their paths."""
+        o = self.options
+        moment = attitude_moment_Nm(state, self.gains, o)
+        wrenches: dict[Side, StanceWrench] = {}
+        for side in SIDES:
+            if not self.phases.in_stance(side):
+                continue
+            leg = side.index
+            fz = vertical_force_N(
+                self.solution.vertical,
+                self.phases.time_since_touchdown_s(side, t),
+                state,
+                float(state.sole_position_in_world[leg, 2]),
+                self._mass_kg,
+                self._offset_m,
+                self.gains,
+            )
+            wrenches[side] = pendulum_wrench(state, leg, fz, moment, self._limits, o.tilt_remainder)
+        force = sum((w.force_N for w in wrenches.values()), np.zeros(3))
+        gravity = np.array([0.0, 0.0, -self.solution.problem.gravity_m_s2])
+        # The body is taken to accelerate like the CoM under the commanded force.
+        acceleration_in_world = force / self._mass_kg + gravity
+        for side in SIDES:
+            leg = side.index
+            indices = self._legs[leg]
+            if side in wrenches:
+                tau[indices] = joint_torques_from_wrench(
+                    state.leg_jacobians[leg], wrenches[side].wrench
+                )
+                if o.stance_rotor_feedforward and o.armature_scale:
+                    tau[indices] += self._rotor_torques(leg, state, acceleration_in_world, None)
+                damping = (
+                    o.stance_slip_damping_rate_1_s
+                    * o.armature_scale
+                    * (self._armature_kgm2[indices])
+                )
+                tau[indices] += slip_damping_torques_Nm(state, leg, dq[indices], damping)
+            else:
+                tau[indices] = self._swing_torques(side, t, state, q, dq, acceleration_in_world)
+            # The legs are not massless: each joint also holds the links beyond it.
+            tau[indices] += state.gravity_torques_Nm[indices]
+
+    def _rotor_torques(
+        self,
+        leg: int,
+        state: MeasuredState,
+        base_acceleration_in_world: FloatArray,
+        sole_acceleration_in_world: FloatArray | None,
+    ) -> FloatArray:
+        """The simulated rotors' share of a leg's torques, see :func:`.stance.rotor_torques_Nm`."""
+        armature = self.options.armature_scale * self._armature_kgm2[self._legs[leg]]
+        return rotor_torques_Nm(
+            state, leg, armature, base_acceleration_in_world, sole_acceleration_in_world
+        )
+
+    def _double_support(
+        self, t: float, state: MeasuredState, q: FloatArray, dq: FloatArray, tau: FloatArray
+    ) -> None:
+        """Both feet down: joint PD on the references plus the planned ground force.
+
+        The joints track the IK references (eq. 23), which gives the closed chain of
+        two planted legs stiffness in its internal motions, and the feedforward
+        −Jᵀ·W carries the pattern's force M(g + a_ref), split between the feet by
+        the lever rule on the planned CoM.
+        """
+        k = min(round(t / self._dt_s), self._q_ref.shape[0] - 1)
+        j = min(round(t / self.pattern.dt_s), self.pattern.n_samples - 1)
+        gravity = np.array([0.0, 0.0, self.solution.problem.gravity_m_s2])
+        total = self._mass_kg * (self.pattern.com_acceleration_in_world[j] + gravity)
+        y_left, y_right = state.sole_position_in_world[:, 1]
+        com_y = self.pattern.com_position_in_world[j, 1]
+        left = float(np.clip((com_y - y_right) / (y_left - y_right), 0.0, 1.0))
+        for side, share in ((Side.LEFT, left), (Side.RIGHT, 1.0 - left)):
+            leg = side.index
+            indices = self._legs[leg]
+            wrench = np.concatenate((share * total, np.zeros(3)))
+            tau[indices] = (
+                self._kp[indices] * (self._q_ref[k, indices] - q[indices])
+                + self._kv[indices] * (self._dq_ref[k, indices] - dq[indices])
+                + joint_torques_from_wrench(state.leg_jacobians[leg], wrench)
+                + state.gravity_torques_Nm[indices]
+            )
+
+    # ------------------------------------------------------------------ swing
+
+    def _swing_origin(self, state: MeasuredState) -> tuple[FloatArray, FloatArray]:
+        """Planning origin and its velocity: the measured pelvis, or the world origin."""
+        if self.options.swing_relative_to_pelvis:
+            return state.base_position_in_world, state.base_velocity_in_world
+        return np.zeros(3), np.zeros(3)
+
+    def _swing_target(self, side: Side, t: float, state: MeasuredState) -> SwingTarget:
+        liftoff_s = (self._swings[0].liftoff_s, self._swings[1].liftoff_s)
+        prediction = predict_touchdown(self._planner, side, t, state, self.phases, liftoff_s)
+        origin, _ = self._swing_origin(state)
+        return swing_target(
+            prediction,
+            state.com_in_world,
+            origin,
+            self.options.swing_relative_to_pelvis,
+            self.options.touchdown_relative_speed_ratio,
+        )
+
+    def _swing_torques(
+        self,
+        side: Side,
+        t: float,
+        state: MeasuredState,
+        q: FloatArray,
+        dq: FloatArray,
+        base_acceleration_in_world: FloatArray,
+    ) -> FloatArray:
+        leg = side.index
+        swing = self._swings[leg]
+        swing.step(self._swing_target(side, t, state), self._dt_s)
+        origin, _ = self._swing_origin(state)
+        indices = self._legs[leg]
+        feedforward = None
+        if self.options.swing_rotor_feedforward and self.options.armature_scale:
+            origin_acceleration = (
+                base_acceleration_in_world if self.options.swing_relative_to_pelvis else np.zeros(3)
+            )
+            sole = swing.sole_reference_acceleration_m_s2(origin_acceleration)
+            feedforward = self._rotor_torques(leg, state, base_acceleration_in_world, sole)
+        return swing.torques(
+            t,
+            self._dt_s,
+            swing.sole_reference_in_world(origin),
+            self._iks[leg].chain.sole_rotation_in_body,
+            state.base_position_in_world,
+            state.base_rotation_in_world,
+            q[indices],
+            dq[indices],
+            feedforward,
+        )
+
+    # ------------------------------------------------------------------ arms
+
+    def _arm_torques(
+        self, state: MeasuredState, q: FloatArray, dq: FloatArray, tau: FloatArray
+    ) -> None:
+        target = self._posture.copy()
+        self._swing_arm_targets(state, q, target)
+        others = self._others
+        tau[others] = (
+            self._kp[others] * (target[others] - q[others]) - self._kv[others] * dq[others]
+        )
+
+    def _swing_arm_targets(self, state: MeasuredState, q: FloatArray, target: FloatArray) -> None:
+        if self._arms is not None and self.phases.started:
+            self._arms.set_targets(state, q, self._legs, target)

@@ -1,0 +1,165 @@
+"""Options and gains of the stabilised running controller (every part switchable).
+
+The defaults are the ones measured on the HRP1-class model at 3.3 m/s (1 ms,
+friction 1); docs/controller.md, "The stabilised running controller", gives
+what each part was measured to be worth.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+from ...backend import DEFAULT_LATERAL_FRICTION
+from ..gains import DEFAULT_GAINS_BY_ROLE, PDGain
+from .stance_force import SoleLimits
+
+__all__ = [
+    "LIGHT_JOINT_GAINS",
+    "RUNNING_GAINS_BY_ROLE",
+    "ArmSwingMode",
+    "StabilisedGains",
+    "StabilisedOptions",
+]
+
+LIGHT_JOINT_GAINS: Mapping[str, PDGain] = MappingProxyType(
+    {
+        # kv·dt must stay well under each joint's own inertia I (docs/controller.md):
+        # about the upper arm's axis I ≈ 5e-3 kg·m², about the wrist axes 5e-4 to
+        # 4e-3, the finger 2.5e-4; pybullet has no rotor inertia to add to them.
+        "shoulder_yaw": PDGain(50.0, 0.5),
+        "wrist": PDGain(5.0, 0.05),
+        "gripper": PDGain(2.0, 0.02),
+    }
+)
+"""Gains of the light arm joints, replacing the paper-PD defaults that chatter there."""
+
+
+RUNNING_GAINS_BY_ROLE: Mapping[str, PDGain] = MappingProxyType(
+    {**DEFAULT_GAINS_BY_ROLE, **LIGHT_JOINT_GAINS}
+)
+"""Joint PD gains of the stabilised controller's swing legs, arms and double support,
+by role (:func:`~runpattern.sim.controllers.gains.resolve_gains`)."""
+
+
+class ArmSwingMode(enum.Enum):
+    """How the arms counter-swing."""
+
+    EQ24 = "eq24"
+    """Wrist x = k_arm · foot x, both relative to the waist (the paper, eq. 24)."""
+    HIP_DIFFERENCE = "hip_difference"
+    """Shoulder pitch = gain × (other hip pitch − own hip pitch) (docs/controller.md)."""
+    OFF = "off"
+    """Arms held at their starting pose."""
+
+
+@dataclass(frozen=True)
+class StabilisedGains:
+    """Gains of the stabilised controller.
+
+    Attributes:
+        height_kp_N_m: CoM height stiffness in stance in [N/m].
+        height_kv_Ns_m: CoM height damping in stance in [N·s/m].
+        attitude_kp_Nm_rad: Trunk roll, pitch, yaw stiffness (3,) in [N·m/rad].
+        attitude_kv_Nms_rad: Trunk roll, pitch, yaw damping (3,) in [N·m·s/rad].
+        arm_hip_gain: Shoulder pitch per hip-pitch difference for
+            :attr:`ArmSwingMode.HIP_DIFFERENCE` (dimensionless).
+    """
+
+    height_kp_N_m: float = 2.0e4
+    height_kv_Ns_m: float = 2.0e3
+    attitude_kp_Nm_rad: tuple[float, float, float] = (2000.0, 2000.0, 400.0)
+    attitude_kv_Nms_rad: tuple[float, float, float] = (150.0, 150.0, 40.0)
+    arm_hip_gain: float = 1.5
+
+
+@dataclass(frozen=True)
+class StabilisedOptions:
+    """Switches and settings of the stabilised controller (every part on by default).
+
+    Attributes:
+        trunk_moment: Hold the trunk attitude with stance-foot moments.
+        tilt_remainder: Make what the sole cannot carry by tilting the force.
+        yaw_feedback: Include yaw in the trunk moment (else only roll and pitch).
+        swing_relative_to_pelvis: Plan the swing relative to the measured pelvis (else world).
+        swing_velocity_matching: Start the swing at the measured foot velocity and end it
+            moving backward relative to the body (else rest to rest).
+        gain_ramp_s: Swing gain ramp after liftoff in [s] (0 for none).
+        arm_swing: Arm counter-swing law.
+        arm_swing_scale: Factor on eq. 24's k_arm (1: the spec's gain; 1.5 halved the
+            heading swing on the HRP1 model).
+        friction_coefficient: Ground friction the controller assumes (dimensionless).
+        friction_margin: Share of it the controller uses (dimensionless, ≤ 1).
+        sole_margin: Share of the sole's half sizes the centre of pressure may use.
+        sole_half_length_m: Half length of the sole in [m].
+        sole_half_width_m: Half width of the sole in [m].
+        torsion_radius_m: Torsional friction lever in [m].
+        speed_scale: Factor on the commanded speed, making up eq. 14's steady-state
+            shortfall (3.3 m/s commanded ran at 2.97 m/s with 1.0, 3.15 with 1.06).
+        lateral_feedback_sign: +1 as derived; −1 flips the lateral velocity feedback.
+        touchdown_relative_speed_ratio: Swing-foot horizontal velocity relative to
+            the pelvis at touchdown, as a multiple of the CoM velocity (−0.5: moving
+            backward at half the running speed).
+        touchdown_vertical_speed_m_s: Downward swing-foot speed at touchdown in [m/s].
+        swing_descent_s: Time before touchdown at which the swing foot starts down in [s].
+        swing_clearance_m: Swing-foot rise in [m]; None takes the pattern's swing height.
+        min_swing_horizon_s: Shortest swing re-planning horizon in [s].
+        lift_speed_m_s: Least upward swing-foot speed at liftoff in [m/s].
+        liftoff_lead_s: How long before the end of T_support the stance leg is lifted,
+            in [s]: the planned force is small there, and the sole needs a few
+            milliseconds to leave the ground.
+        touchdown_window_s: A swing foot's contact counts as its touchdown only when
+            its predicted touchdown is at most this far ahead, in [s] (earlier
+            contacts are scuffs).
+        stance_rotor_feedforward: Add the rotors' torque armature·q̈ to the stance leg,
+            q̈ from the planted sole and the base's wanted acceleration.
+        swing_rotor_feedforward: Add armature·q̈_ref to the swing leg's PD, q̈_ref
+            from the swing path's acceleration.
+        armature_scale: Share of the model's reflected rotor inertia
+            (``robot.armature_kgm2``) the simulated joints carry: 1 with the rotors
+            modelled (``sim.rotor_inertia: true``), 0 without them (which turns the
+            three rotor parts off).
+        stance_slip_damping_rate_1_s: Stance-leg damping towards the planted rates,
+            per unit of armature, in [1/s] (D = rate·armature_scale·armature in
+            [N·m·s/rad]; must stay below 1/dt). 0 turns it off.
+    """
+
+    trunk_moment: bool = True
+    tilt_remainder: bool = True
+    yaw_feedback: bool = True
+    swing_relative_to_pelvis: bool = True
+    swing_velocity_matching: bool = True
+    gain_ramp_s: float = 0.02
+    arm_swing: ArmSwingMode = ArmSwingMode.EQ24
+    arm_swing_scale: float = 1.5
+    friction_coefficient: float = DEFAULT_LATERAL_FRICTION
+    friction_margin: float = 0.8
+    sole_margin: float = 0.8
+    sole_half_length_m: float = 0.12
+    sole_half_width_m: float = 0.07
+    torsion_radius_m: float = 0.05
+    speed_scale: float = 1.06
+    lateral_feedback_sign: float = 1.0
+    touchdown_relative_speed_ratio: float = -0.5
+    touchdown_vertical_speed_m_s: float = 0.3
+    swing_descent_s: float = 0.12
+    swing_clearance_m: float | None = None
+    min_swing_horizon_s: float = 0.02
+    lift_speed_m_s: float = 1.0
+    liftoff_lead_s: float = 0.01
+    touchdown_window_s: float = 0.1
+    stance_rotor_feedforward: bool = True
+    swing_rotor_feedforward: bool = True
+    armature_scale: float = 1.0
+    stance_slip_damping_rate_1_s: float = 250.0
+
+    def sole_limits(self) -> SoleLimits:
+        """The sole limits the stance wrench is clipped to."""
+        return SoleLimits(
+            half_length_m=self.sole_margin * self.sole_half_length_m,
+            half_width_m=self.sole_margin * self.sole_half_width_m,
+            friction_coefficient=self.friction_margin * self.friction_coefficient,
+            torsion_radius_m=self.torsion_radius_m,
+        )

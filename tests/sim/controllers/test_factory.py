@@ -1,0 +1,145 @@
+"""The controller factory: which controller each setting builds, and sim.gains in every one."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from runpattern.errors import SimulationError
+from runpattern.pattern.running import RunningSolution, generate_running_pattern
+from runpattern.pattern.trajectory import GaitKind
+from runpattern.sim.backend import SoleRectangle
+from runpattern.sim.controllers import (
+    ControllerInputs,
+    JointReferences,
+    PaperPDController,
+    PDGain,
+    StabilisedController,
+    WalkStabiliser,
+    build_controller,
+)
+from runpattern.sim.controllers.gains import DEFAULT_GAINS_BY_ROLE
+from runpattern.sim.controllers.running import LIGHT_JOINT_GAINS
+from runpattern.sim.joint_roles import role_of_each_joint
+from runpattern.sim.settings import ControllerKind, ControllerSettings
+
+ROBOT_YAML = Path(__file__).resolve().parents[3] / "robots" / "hrp1" / "robot.yaml"
+SOLE = SoleRectangle(0.03, 0.0, 0.12, 0.07)
+#: Overrides of the spec's sim.gains: one by role, one by joint name.
+OVERRIDES = {"knee": PDGain(1234.0, 5.5), "l_hip_pitch": PDGain(77.0, 0.7)}
+
+
+@pytest.fixture(scope="module")
+def robot():
+    from runpattern.robot.model import RobotModel
+
+    return RobotModel.load(ROBOT_YAML)
+
+
+@pytest.fixture(scope="module")
+def run_inputs(robot, table1_solution: RunningSolution) -> ControllerInputs:
+    return ControllerInputs(
+        robot=robot,
+        pattern=generate_running_pattern(table1_solution),
+        joint_roles=role_of_each_joint(robot.description, robot.joint_names),
+        gravity_m_s2=9.81,
+        running=table1_solution,
+        sole=SOLE,
+    )
+
+
+@pytest.fixture(scope="module")
+def walk_inputs(run_inputs: ControllerInputs) -> ControllerInputs:
+    # The factory reads only the pattern's kind; a walk needs no running solution.
+    walk = dataclasses.replace(run_inputs.pattern, kind=GaitKind.WALK)
+    return dataclasses.replace(run_inputs, pattern=walk, running=None)
+
+
+def _references(robot) -> JointReferences:
+    names = robot.joint_names
+    return JointReferences.constant(names, np.zeros(len(names)), (0.0, 0.0, 0.8), 0.01, 1e-3)
+
+
+@pytest.mark.parametrize(
+    ("kind", "landing", "gait", "expected"),
+    [
+        (ControllerKind.PAPER_PD, True, "run", PaperPDController),
+        (ControllerKind.PAPER_PD, False, "walk", PaperPDController),
+        (ControllerKind.STABILISED, True, "run", StabilisedController),
+        (ControllerKind.STABILISED, True, "walk", WalkStabiliser),
+    ],
+)
+def test_each_setting_selects_its_controller(request, kind, landing, gait, expected) -> None:
+    inputs = request.getfixturevalue(f"{gait}_inputs")
+    settings = ControllerSettings(kind=kind, landing_modification=landing)
+    controller = build_controller(settings, inputs)
+    assert type(controller) is expected
+    if isinstance(controller, WalkStabiliser):
+        assert isinstance(controller.inner, PaperPDController)
+        assert controller.inner.landing is None and controller.sole == SOLE
+
+
+def test_the_landing_modification_only_where_asked_and_only_on_a_run(robot, run_inputs) -> None:
+    refs = _references(robot)
+    for landing in (True, False):
+        settings = ControllerSettings(landing_modification=landing)
+        controller = build_controller(settings, run_inputs)
+        assert isinstance(controller, PaperPDController)
+        controller.reset(refs, refs.dt_s)
+        assert (controller.landing is not None) is landing
+
+
+def _gains_after_reset(controller, refs: JointReferences) -> tuple[np.ndarray, np.ndarray]:
+    controller.reset(refs, refs.dt_s)
+    pd = controller.inner if isinstance(controller, WalkStabiliser) else controller
+    return pd.kp_Nm_rad, pd.kv_Nms_rad
+
+
+@pytest.mark.parametrize(
+    ("kind", "gait"),
+    [
+        (ControllerKind.PAPER_PD, "run"),
+        (ControllerKind.PAPER_PD, "walk"),
+        (ControllerKind.STABILISED, "run"),
+        (ControllerKind.STABILISED, "walk"),
+    ],
+)
+def test_sim_gains_reach_every_controller_by_role_and_by_joint_name(
+    request, robot, kind, gait
+) -> None:
+    inputs = request.getfixturevalue(f"{gait}_inputs")
+    refs = _references(robot)
+    names = list(refs.joint_names)
+    kp, kv = _gains_after_reset(build_controller(ControllerSettings(kind, OVERRIDES), inputs), refs)
+    for name in ("l_knee", "r_knee"):  # by role
+        i = names.index(name)
+        assert (kp[i], kv[i]) == (1234.0, 5.5)
+    i = names.index("l_hip_pitch")  # by joint name: that joint only
+    assert (kp[i], kv[i]) == (77.0, 0.7)
+    i = names.index("r_hip_pitch")
+    hip = DEFAULT_GAINS_BY_ROLE["hip_pitch"]
+    assert (kp[i], kv[i]) == (hip.kp_Nm_rad, hip.kv_Nms_rad)
+
+
+def test_without_overrides_each_controller_keeps_its_own_table(robot, run_inputs) -> None:
+    refs = _references(robot)
+    i = list(refs.joint_names).index("l_shoulder_yaw")
+    paper = _gains_after_reset(build_controller(ControllerSettings(), run_inputs), refs)
+    running = _gains_after_reset(
+        build_controller(ControllerSettings(ControllerKind.STABILISED), run_inputs), refs
+    )
+    assert paper[0][i] == DEFAULT_GAINS_BY_ROLE["shoulder"].kp_Nm_rad
+    assert running[0][i] == LIGHT_JOINT_GAINS["shoulder_yaw"].kp_Nm_rad
+
+
+def test_what_a_controller_cannot_be_built_on_is_refused(run_inputs, walk_inputs) -> None:
+    stabilised = ControllerSettings(ControllerKind.STABILISED)
+    with pytest.raises(SimulationError, match="running solution"):
+        build_controller(stabilised, dataclasses.replace(run_inputs, running=None))
+    with pytest.raises(SimulationError, match="sole"):
+        build_controller(stabilised, dataclasses.replace(walk_inputs, sole=None))
+    with pytest.raises(SimulationError, match="'tail'"):
+        build_controller(ControllerSettings(gains={"tail": PDGain(1, 1)}), run_inputs)
