@@ -43,7 +43,7 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 DEFAULT_DT_S = 1e-3
-"""Default physics step in [s]; the notes found 1 ms a good compromise (impact peaks)."""
+"""Default physics step in [s]; 1 ms: impacts drive the peaks (docs/controller.md)."""
 
 MAX_DT_S = 1e-3
 """Largest physics step accepted in [s]."""
@@ -52,7 +52,7 @@ DEFAULT_LATERAL_FRICTION = 1.0
 """Default Coulomb friction coefficient of the ground plane (dimensionless)."""
 
 DEFAULT_SOLVER_ITERATIONS = 50
-"""Default constraint-solver iterations per step (the notes' 3.3 m/s run used 50)."""
+"""Default constraint-solver iterations per step (the 3.3 m/s runs use 50, docs/controller.md)."""
 
 STANDARD_GRAVITY_M_S2 = 9.81
 """Gravitational acceleration in [m/s^2]."""

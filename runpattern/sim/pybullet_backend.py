@@ -1,6 +1,6 @@
 """The pybullet implementation of :class:`~runpattern.sim.backend.Backend`.
 
-Settings follow /work/shared/notes/simulation-notes.md: DIRECT mode, a step of
+Settings (docs/controller.md, "pybullet settings that matter"): DIRECT mode, a step of
 at most 1 ms, inertia read from the URDF (``URDF_USE_INERTIA_FROM_FILE``, or
 pybullet recomputes it from the collision shapes), zero linear and angular
 damping on every link (the default damping slows the body in flight), the

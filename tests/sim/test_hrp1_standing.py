@@ -1,4 +1,4 @@
-"""HRP1 stands under the paper's PD (eq. 23) with the notes' gains and its rotors."""
+"""HRP1 stands under the paper's PD (eq. 23) with the default gains and its rotors."""
 
 from __future__ import annotations
 

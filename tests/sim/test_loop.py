@@ -20,7 +20,7 @@ def _standing_refs(backend, crouch, duration_s):
 
 
 def test_biped_stands_under_pd_with_rotor_inertia(make_biped, crouch):
-    # The notes' HRP1 gains (kv = 100) on this light biped's joints need the
+    # The default HRP1 gains (kv = 100) on this light biped's joints need the
     # rotors' inertia to stay stable (kv·dt/I < 2): the rotors make it stand.
     backend = make_biped(rotors=True)
     refs = _standing_refs(backend, crouch, 1.0)

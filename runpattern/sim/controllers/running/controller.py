@@ -1,41 +1,19 @@
 """The stabilised running controller: stance force control, measured foot placement, swing IK.
 
-This is not the paper's controller (that is :mod:`..paper.pd`, joint PD on the
-IK references, eq. 23); it is one that runs the HRP1-class robot at 3.3 m/s
-in pybullet, built from the paper's own laws (docs/controller.md, "The
-stabilised running controller", says what each part was measured to be worth):
-
-* Event-driven phases (:mod:`.phases`): a stance begins at the measured
-  touchdown and lasts T_support; the swing from liftoff.
-* Stance leg in force control, τ = −Jᵀ[F; M] at the sole centre
-  (:mod:`.stance`, :mod:`.stance_force`): vertical force on the paper's
-  sinusoid M(g + z̈_ref) (eqs 1–2) plus PD on the CoM height; horizontal force
-  along the foot-to-CoM line (eq. 11); trunk attitude by foot moments clipped to
-  the sole and friction, the remainder made by tilting the force.
-* Foot placement from the measured CoM velocity (eq. 14, lateral orbit law
-  with velocity feedback) at the predicted touchdown (:mod:`.placement`).
-* Swing leg on a path relative to the measured pelvis, IK, joint PD with a
-  gain ramp (:mod:`.swing`).
-* Arms: counter-swing, by eq. 24 (wrist x = k_arm · foot x, the paper) or by
-  shoulder pitch = gain × hip-pitch difference.
-
-Every joint also gets the generalised gravity g(q) of the links beyond it
-(pinocchio), since the legs (17 kg each) are not massless: without it the
-realised ground force exceeded the commanded one by about 12 %.
-
-The reflected rotor inertia N²·I_rotor of each geared joint (the paper's
-Section 3.1; ``robot.armature_kgm2``) is compensated from the start time on, as
-a share ``armature_scale`` of the model's (1 when the simulator models the
-rotors, 0 when it does not): the rotors' torque armature·q̈ in stance (sole
-planted) and in swing (the swing path's acceleration), and a stance slip
-damping towards the rates of a planted leg (docs/controller.md, "Rotor inertia").
-
-Before the pattern's start time (both feet down, the mass moving to the first
-support) the joints track the IK references by PD (eq. 23) with the
-feedforward −Jᵀ·W of the pattern's force M(g + a_ref), split between the feet
-by the lever rule.
-
-Every part is switchable through :class:`~.options.StabilisedOptions` (all on by default).
+Not the paper's controller (that is :mod:`..paper.pd`, joint PD on the IK
+references, eq. 23), but one built from the paper's own laws that runs the
+HRP1-class robot at 3.3 m/s in pybullet. It puts together the parts of this
+package: event-driven phases (:mod:`.phases`), the stance leg in force control
+on the paper's force sinusoid with trunk attitude by foot moments
+(:mod:`.stance`), foot placement by eq. 14 and the lateral law on the measured
+CoM (:mod:`.placement`), the swing leg on a path relative to the pelvis
+(:mod:`.swing`), the arms by eq. 24 (:mod:`.arms`), each joint's gravity of the
+links beyond it, and the compensation of the rotor inertia the simulator
+models (``armature_scale``). Before the pattern's start time both legs track
+the IK references by PD with the planned force split by the lever rule.
+docs/controller.md, "The stabilised running controller", says what each part
+was measured to be worth; every part is switchable through
+:class:`~.options.StabilisedOptions`.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """One pinocchio pass per control step: CoM, sole poses, velocities, Jacobians, J̇·v.
 
 pybullet's ``calculateJacobian`` on a floating base did not match finite
-differences in the simulation notes (0.02–0.05 m/rad off), so every kinematic
+differences (0.02–0.05 m/rad off, docs/controller.md), so every kinematic
 quantity the stabilised controller needs comes from pinocchio, from the
 measured base state and joint angles. Pinocchio's free-flyer velocity is
 expressed in the base frame, the backend's in the world: v = [Rᵀ·v_base,

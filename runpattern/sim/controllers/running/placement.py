@@ -2,7 +2,7 @@
 
 The placement law (eq. 14) gives the next touchdown offset x_i' (mass relative
 to the foot) from the takeoff speed ẋ_f; the lateral orbit law does the same
-for y with velocity feedback −k_y(ẏ_f − s·v) (the simulation notes: with the
+for y with velocity feedback −k_y(ẏ_f − s·v) (docs/controller.md: with the
 sign flipped the robot fell in 5 steps). Both need the takeoff state, which the
 controller does not know before takeoff, and the touchdown place, which depends
 on the flight. They are predicted from the measured CoM:
@@ -13,7 +13,7 @@ on the flight. They are predicted from the measured CoM:
   the touchdown comes when the CoM falls to its planned touchdown height.
 
 Open loop (planned instead of measured velocity) drifts (−0.65 m in 9 s of
-hopping in place, notes), so the measured state is used throughout.
+hopping in place, docs/controller.md), so the measured state is used throughout.
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ class PlacementPlanner:
         speed_scale: Factor on the commanded speed (over-commanding makes up
             the Raibert law's steady-state error, eq. 14).
         lateral_feedback_sign: +1 for the orbit law as derived, −1 flips the
-            velocity feedback (kept only to reproduce the notes' failure).
+            velocity feedback (kept only to reproduce that failure).
     """
 
     def __init__(

@@ -8,7 +8,7 @@ the force inside the friction cone, so the moment is clipped to the sole
 centre of pressure (c_x, c_y) has moment (c_y·F_z, −c_x·F_z) about the sole
 origin), the yaw moment to torsional friction, and the horizontal force to
 μ·F_z. What the foot cannot make of a wanted moment about the CoM is made by
-tilting the force instead ((p − c) × ΔF, simulation notes, "Forward running").
+tilting the force instead ((p − c) × ΔF, docs/controller.md, "The stabilised running controller").
 
 The joint torques follow from the principle of virtual work: a massless leg
 holding the ground wrench W needs τ = −Jᵀ·W, J the sole's frame Jacobian

@@ -1,16 +1,16 @@
 """The swing leg of the stabilised controller: a sole path, its IK, joint PD with a gain ramp.
 
 The path is planned relative to the measured pelvis horizontally (a world-frame
-swing fell after 9 steps at 3.3 m/s in the simulation notes: the foot leaves
-the leg's reach) and in world height vertically (the ground is in the world).
+swing fell after 9 steps at 3.3 m/s on a feasibility model, docs/controller.md:
+the foot leaves the leg's reach) and in world height vertically (the ground is in the world).
 It starts at the foot's measured liftoff velocity relative to the body and
 ends moving backward relative to it (:mod:`.swing_planner`). Vertically it
 rises towards the clearance height, then descends to reach the ground at the
 predicted touchdown time with a small downward speed.
 
 The leg follows the path through runpattern's leg IK and joint PD, with the
-gains ramped up from zero over a few tens of milliseconds after liftoff (the
-notes: without the ramp the liftoff torque peaks reach 1.7 kN·m).
+gains ramped up from zero over a few tens of milliseconds after liftoff (without
+the ramp the liftoff torque peaks reached 1.7 kN·m, docs/controller.md).
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ class SwingSettings:
             the commanded relative velocity (else at rest).
         gain_ramp_s: Time in [s] over which the PD gains rise from 0 after liftoff (0: none).
         lift_speed_m_s: Least upward sole speed in [m/s] the path starts with: a fast
-            initial lift keeps the trailing foot from scuffing (simulation notes).
+            initial lift keeps the trailing foot from scuffing (docs/controller.md).
     """
 
     clearance_m: float

@@ -1,7 +1,7 @@
 """Swing-foot paths: cubic Hermite segments, re-aimed every step at a moving target.
 
-The simulation notes found the swing-leg velocity profile the largest single
-effect on running: a swing that starts and ends at rest throws the legs'
+A feasibility model found the swing-leg velocity profile the largest single
+effect on running (docs/controller.md): a swing that starts and ends at rest throws the legs'
 angular momentum into the trunk (pitch 0.67 rad), while one that starts at the
 foot's measured liftoff velocity and ends moving backward relative to the body
 cancels most of it (0.22 rad). A cubic Hermite segment fixes position and

@@ -110,7 +110,7 @@ def cop_bounded_ankle_torques(
 ) -> tuple[float, float]:
     """Clip ankle torques so that the CoP they imply stays margin_m inside the sole.
 
-    τ_pitch = (p_x − a_x) F_z and τ_roll = −(p_y − a_y) F_z (see the module notes),
+    τ_pitch = (p_x − a_x) F_z and τ_roll = −(p_y − a_y) F_z (see the module docstring),
     so p_x − a_x ∈ [c_x − h_x + m, c_x + h_x − m] bounds τ_pitch, and likewise for roll.
 
     Args:
