@@ -4,8 +4,10 @@
 :mod:`runpattern.sim.pybullet_backend`, imported lazily); controllers in
 :mod:`runpattern.sim.controllers` turn references into torques;
 :func:`~runpattern.sim.loop.simulate` runs them and returns the log, the
-summary and snapshot frames. Nothing here writes files (pybullet's loader gets
-a temporary URDF copy when rotors are modelled, removed right after loading).
+summary and snapshot frames; :mod:`runpattern.sim.settings` holds the plain
+parameters the spec layer maps its ``sim:`` section onto. Nothing here writes
+files (pybullet's loader gets a temporary URDF copy when rotors are modelled,
+removed right after loading).
 """
 
 from .backend import (
@@ -27,6 +29,8 @@ __all__ = [
     "Backend",
     "BaseState",
     "ContactReading",
+    "ControllerKind",
+    "ControllerSettings",
     "Fall",
     "FallDetector",
     "FallReason",
@@ -37,9 +41,11 @@ __all__ = [
     "Recorder",
     "RobotLoadSpec",
     "RunInfo",
+    "RunSettings",
     "RunSummary",
     "SimSettings",
     "SimulationResult",
+    "SimulationSettings",
     "geared_rotors",
     "log_columns",
     "reflected_inertia_kg_m2",

@@ -1,4 +1,4 @@
-"""The stabilised running controller (``sim.controller: stabilised`` on a run), by concern.
+"""The stabilised running controller (``ControllerKind.STABILISED`` on a run), by concern.
 
 :mod:`.options` (switches, settings, gains), :mod:`.phases` (event-driven
 stance and swing), :mod:`.estimate` (the measured state through pinocchio),

@@ -119,7 +119,7 @@ class StabilisedOptions:
             from the swing path's acceleration.
         armature_scale: Share of the model's reflected rotor inertia
             (``robot.armature_kgm2``) the simulated joints carry: 1 with the rotors
-            modelled (``sim.rotor_inertia: true``), 0 without them (which turns the
+            modelled (``RunSettings.rotor_inertia``), 0 without them (which turns the
             three rotor parts off).
         stance_slip_damping_rate_1_s: Stance-leg damping towards the planted rates,
             per unit of armature, in [1/s] (D = rate·armature_scale·armature in

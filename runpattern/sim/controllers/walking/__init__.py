@@ -1,4 +1,4 @@
-"""The walking baseline's stabiliser around eq. 23 (``sim.controller: stabilised`` on a walk)."""
+"""The walking baseline's stabiliser around eq. 23 (``ControllerKind.STABILISED`` on a walk)."""
 
 from .stabiliser import LegJoints, WalkStabiliser, WalkStabiliserSettings, cop_bounded_ankle_torques
 

@@ -1,6 +1,6 @@
 """A switchable walking stabiliser on top of the paper's joint PD (eq. 23).
 
-Selected by ``sim.controller: stabilised`` in a walking spec; ``paper_pd``
+Selected by ``ControllerKind.STABILISED`` on a walk; ``PAPER_PD``
 leaves the walk to eq. 23 alone. The inner controller tracks the IK
 references, τ = k_p (θ_d − θ) + k_v (θ̇_d − θ̇), and three documented terms
 are added on every foot that carries at least ``min_load_N``:
