@@ -114,7 +114,7 @@ def solve(
         if out is not None and robot_path is not None:
             # The front of a simulation: the robot, the gait at its height, the IK of
             # the whole pattern (reach and joint limits checked).
-            from .sim.pipeline import plan_simulation
+            from .workflow import plan_simulation
 
             with _progress_bar(quiet, "inverse kinematics") as progress:
                 plan = plan_simulation(gait_spec, spec, robot_path, progress)
@@ -145,14 +145,14 @@ def simulate(
 ) -> None:
     """Simulate SPEC's pattern on its robot in pybullet; write log.csv, summary.json, frames."""
     from .outputs import run_files, write_atomically
-    from .sim.pipeline import (
+    from .spec import load_spec, resolve_robot_path
+    from .workflow import (
         duration_s,
         plan_simulation,
         run_plan,
         snapshot_times_s,
         summary_document,
     )
-    from .spec import load_spec, resolve_robot_path
 
     try:
         gait_spec = load_spec(spec, overrides or [])
@@ -164,7 +164,7 @@ def simulate(
     except RunpatternError as error:  # bad input, or a robot the controller cannot drive
         raise _fail(error) from None
     summary = summary_document(plan, result)
-    frame_times_s, gif_times_s = snapshot_times_s(plan.sim, duration_s(plan))
+    frame_times_s, gif_times_s = snapshot_times_s(plan.run_settings, duration_s(plan))
     write_atomically(out, run_files(result, summary, frame_times_s, gif_times_s))
     if result.fall is not None:
         fall = result.fall

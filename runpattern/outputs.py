@@ -107,10 +107,10 @@ def run_files(
     """
     import numpy as np
 
-    from .sim.pipeline import GIF_FRAME_MS
     from .sim.recorder import LOG_FLOAT_FORMAT
     from .sim.snapshots import animated_gif
     from .sim.snapshots import png_bytes as snapshot_png_bytes
+    from .workflow import GIF_FRAME_MS
 
     files = {
         "log.csv": csv_bytes(result.log, LOG_FLOAT_FORMAT),

@@ -9,7 +9,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "runpattern"
 #: Library stages below the spec layer (the simulator's side is checked with its own stage).
-STAGES = ("pattern", "robot", "kinematics", "analysis", "report")
+STAGES = ("pattern", "robot", "kinematics", "sim", "analysis", "report")
 #: Top-level sections of a spec file: a string literal starting "<section>." is a spec key.
 SPEC_SECTIONS = ("gait", "pattern", "preview", "sim", "gravity", "robot")
 

@@ -1,16 +1,16 @@
 """The swing leg of the stabilised controller: a sole path, its IK, joint PD with a gain ramp.
 
 The path is planned relative to the measured pelvis horizontally (a world-frame
-swing fell after 9 steps at 3.3 m/s in the simulation notes: the foot leaves
-the leg's reach) and in world height vertically (the ground is in the world).
+swing fell after 9 steps at 3.3 m/s on a feasibility model, docs/controller.md:
+the foot leaves the leg's reach) and in world height vertically (the ground is in the world).
 It starts at the foot's measured liftoff velocity relative to the body and
 ends moving backward relative to it (:mod:`.swing_planner`). Vertically it
 rises towards the clearance height, then descends to reach the ground at the
 predicted touchdown time with a small downward speed.
 
 The leg follows the path through runpattern's leg IK and joint PD, with the
-gains ramped up from zero over a few tens of milliseconds after liftoff (the
-notes: without the ramp the liftoff torque peaks reach 1.7 kN·m).
+gains ramped up from zero over a few tens of milliseconds after liftoff (without
+the ramp the liftoff torque peaks reached 1.7 kN·m, docs/controller.md).
 """
 
 from __future__ import annotations
@@ -23,9 +23,10 @@ from numpy.typing import NDArray
 from runpattern.errors import ReachError
 from runpattern.kinematics.leg_ik import LegIK, axes_meet
 
+from .placement import TouchdownPrediction
 from .swing_planner import HermitePoint, advance
 
-__all__ = ["SwingLeg", "SwingSettings", "SwingTarget"]
+__all__ = ["SwingLeg", "SwingSettings", "SwingTarget", "swing_target"]
 
 FloatArray = NDArray[np.float64]
 
@@ -50,7 +51,7 @@ class SwingSettings:
             the commanded relative velocity (else at rest).
         gain_ramp_s: Time in [s] over which the PD gains rise from 0 after liftoff (0: none).
         lift_speed_m_s: Least upward sole speed in [m/s] the path starts with: a fast
-            initial lift keeps the trailing foot from scuffing (simulation notes).
+            initial lift keeps the trailing foot from scuffing (docs/controller.md).
     """
 
     clearance_m: float
@@ -268,3 +269,33 @@ class SwingLeg:
             except ReachError:
                 target = self._hip_in_body + REACH_SHRINK * (target - self._hip_in_body)
         return self._q_ref.copy()
+
+
+def swing_target(
+    prediction: TouchdownPrediction,
+    com_in_world: FloatArray,
+    origin_in_world: FloatArray,
+    relative_to_pelvis: bool,
+    touchdown_relative_speed_ratio: float,
+) -> SwingTarget:
+    """Where and how the swing foot should land, from the predicted touchdown.
+
+    Args:
+        prediction: The foot's predicted touchdown.
+        com_in_world: The measured CoM (3,) in [m].
+        origin_in_world: The planning origin now (3,) in [m]: the pelvis, or the world origin.
+        relative_to_pelvis: Whether the swing is planned relative to the pelvis.
+        touchdown_relative_speed_ratio: Horizontal foot velocity at touchdown relative
+            to the pelvis, as a multiple of the CoM velocity.
+    """
+    if relative_to_pelvis:
+        # The pelvis keeps its offset from the CoM through the flight.
+        origin_td = prediction.com_at_touchdown_in_world - (com_in_world - origin_in_world)
+    else:
+        origin_td = origin_in_world
+    ratio = touchdown_relative_speed_ratio
+    velocity = prediction.takeoff_velocity_in_world[:2]
+    relative = ratio * velocity if relative_to_pelvis else (1 + ratio) * velocity
+    return SwingTarget(
+        prediction.time_to_touchdown_s, prediction.foot_in_world, origin_td, relative
+    )

@@ -1,6 +1,6 @@
 """A switchable walking stabiliser on top of the paper's joint PD (eq. 23).
 
-Selected by ``sim.controller: stabilised`` in a walking spec; ``paper_pd``
+Selected by ``ControllerKind.STABILISED`` on a walk; ``PAPER_PD``
 leaves the walk to eq. 23 alone. The inner controller tracks the IK
 references, τ = k_p (θ_d − θ) + k_v (θ̇_d − θ̇), and three documented terms
 are added on every foot that carries at least ``min_load_N``:
@@ -50,8 +50,8 @@ from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
 
-from ..backend import BaseState, ContactReading, FootContacts, SoleRectangle
-from .base import Controller, JointReferences
+from ...backend import BaseState, ContactReading, FootContacts, SoleRectangle
+from ..base import Controller, JointReferences
 
 __all__ = [
     "LegJoints",
@@ -110,7 +110,7 @@ def cop_bounded_ankle_torques(
 ) -> tuple[float, float]:
     """Clip ankle torques so that the CoP they imply stays margin_m inside the sole.
 
-    τ_pitch = (p_x − a_x) F_z and τ_roll = −(p_y − a_y) F_z (see the module notes),
+    τ_pitch = (p_x − a_x) F_z and τ_roll = −(p_y − a_y) F_z (see the module docstring),
     so p_x − a_x ∈ [c_x − h_x + m, c_x + h_x − m] bounds τ_pitch, and likewise for roll.
 
     Args:
