@@ -1,0 +1,352 @@
+"""Joint PD gains derived for the robot at hand, and their discrete-time stability.
+
+The rule: each joint is a rotor of inertia I [kg·m²] (the diagonal entry of the
+joint-space inertia matrix at the nominal stance, from pinocchio's CRBA, plus
+the reflected rotor inertia gear_ratio² × rotor_inertia where ``actuators.yaml``
+gives one), closed by τ = kp (θ_d − θ) + kv (θ̇_d − θ̇) into a second-order
+system of natural frequency ω_n [rad/s] and damping ratio ζ::
+
+    kp = I · ω_n²          [N·m/rad]
+    kv = 2 · ζ · I · ω_n   [N·m·s/rad]
+
+with ω_n and ζ chosen per role (:data:`DEFAULT_GAIN_RULES`). ``robot.yaml``'s
+``gains:`` (keyed by role or by joint name, the joint winning) replaces the
+derived gains of the joints it names.
+
+**Discrete-time stability.** pybullet integrates semi-implicit (symplectic)
+Euler at the step dt: the torque from the state at step k gives
+v_{k+1} = v_k + dt·τ_k/I, then x_{k+1} = x_k + dt·v_{k+1}. With the error
+x = θ − θ_d of a joint alone, a = kp·dt²/I and b = kv·dt/I, the state
+(x, dt·v) evolves by the matrix ``[[1 − a, 1 − b], [−a, 1 − b]]`` whose
+characteristic polynomial is λ² − (2 − a − b)·λ + (1 − b). Jury's test puts both
+eigenvalues inside the unit circle if and only if::
+
+    a > 0,   0 < b < 2,   a + 2·b < 4
+
+i.e. kv·dt/I < 2 and kp·dt²/I + 2·kv·dt/I < 4 (kp = 0 leaves one eigenvalue at 1:
+not divergent, but the joint does not hold its angle; it is accepted with b in
+[0, 2)). :func:`check_pd_stability` refuses a gain outside these bounds, naming
+the joint and the numbers. A derived gain has a = (ω_n·dt)² and b = 2ζ·ω_n·dt,
+independent of I, so the rule is stable for every joint as soon as ω_n·dt is
+small (ω_n = 100 rad/s, ζ = 0.5 at dt = 1 ms: a = 0.01, b = 0.1).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from runpattern.errors import RobotDescriptionError
+
+from .description import GainOverride
+from .model import import_pinocchio
+
+if TYPE_CHECKING:
+    from .model import RobotModel
+    from .roles import RoleTable
+
+__all__ = [
+    "DEFAULT_GAIN_RULES",
+    "FALLBACK_GAIN_RULE",
+    "DerivedGain",
+    "GainRule",
+    "GainTable",
+    "check_pd_stability",
+    "derive_gains",
+    "discrete_pd_eigenvalues",
+    "gains_from_inertia",
+    "joint_inertias_kgm2",
+    "nominal_stance_configuration",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class GainRule:
+    """Closed-loop target of one role.
+
+    Attributes:
+        omega_n_rad_s: Natural frequency ω_n in [rad/s].
+        damping_ratio: Damping ratio ζ (dimensionless).
+    """
+
+    omega_n_rad_s: float
+    damping_ratio: float
+
+
+#: ω_n and ζ per role. Legs: ω_n = 100 rad/s (16 Hz), four times the pattern's
+#: ω = 24 rad/s support oscillation and between what HRP1's hand-tuned gains give
+#: (69 rad/s at hip pitch, 104 at the knee, 114 at the ankles), with ζ = 0.5 (the
+#: hand gains range from 0.09 at hip yaw to 0.52 at the knee). Arms and every
+#: other joint: 40 rad/s, ζ = 0.5 (the hand gains give 38–51 rad/s at shoulder
+#: and elbow). At dt = 1 ms: a = 0.01, b = 0.1 (legs), far inside the bounds.
+DEFAULT_GAIN_RULES: Mapping[str, GainRule] = MappingProxyType(
+    {
+        "hip_yaw": GainRule(100.0, 0.5),
+        "hip_roll": GainRule(100.0, 0.5),
+        "hip_pitch": GainRule(100.0, 0.5),
+        "knee": GainRule(100.0, 0.5),
+        "ankle_pitch": GainRule(100.0, 0.5),
+        "ankle_roll": GainRule(100.0, 0.5),
+        "shoulder_pitch": GainRule(40.0, 0.5),
+        "shoulder_roll": GainRule(40.0, 0.5),
+        "shoulder_yaw": GainRule(40.0, 0.5),
+        "elbow": GainRule(40.0, 0.5),
+        "wrist_yaw": GainRule(40.0, 0.5),
+        "wrist_pitch": GainRule(40.0, 0.5),
+        "wrist_roll": GainRule(40.0, 0.5),
+    }
+)
+#: Rule of a joint whose role has none (torso, neck, fingers).
+FALLBACK_GAIN_RULE = GainRule(40.0, 0.5)
+#: Upper bound of b = kv·dt/I for discrete stability (semi-implicit Euler).
+_DAMPING_BOUND = 2.0
+#: Upper bound of a + 2b = kp·dt²/I + 2·kv·dt/I for discrete stability.
+_SUM_BOUND = 4.0
+
+
+@dataclass(frozen=True)
+class DerivedGain:
+    """The PD gains of one joint and where they came from.
+
+    Attributes:
+        joint_name: The joint.
+        role: Its role.
+        inertia_kgm2: Joint-space inertia I at the nominal stance, rotor included, in [kg·m²].
+        kp_Nm_rad: Stiffness in [N·m/rad].
+        kv_Nms_rad: Damping in [N·m·s/rad].
+        source: ``rule`` (kp = I·ω_n², kv = 2ζ·I·ω_n), ``robot.yaml role`` or
+            ``robot.yaml joint`` (an override).
+        omega_n_rad_s: The ω_n the gains give with this I, sqrt(kp/I), in [rad/s].
+        damping_ratio: The ζ they give, kv / (2·sqrt(kp·I)); 0 when kp = 0.
+    """
+
+    joint_name: str
+    role: str
+    inertia_kgm2: float
+    kp_Nm_rad: float
+    kv_Nms_rad: float
+    source: str
+    omega_n_rad_s: float
+    damping_ratio: float
+
+
+@dataclass(frozen=True)
+class GainTable:
+    """Gains of every actuated joint, checked for discrete stability at dt.
+
+    Attributes:
+        gains: One entry per joint, in the robot's joint order.
+        dt_s: Simulation step the gains were checked at, in [s].
+    """
+
+    gains: tuple[DerivedGain, ...]
+    dt_s: float
+
+    def __getitem__(self, joint_name: str) -> DerivedGain:
+        """The gains of ``joint_name``."""
+        for gain in self.gains:
+            if gain.joint_name == joint_name:
+                return gain
+        raise RobotDescriptionError(f"no gains for joint {joint_name!r}")
+
+    def as_dict(self) -> dict[str, tuple[float, float]]:
+        """``{joint: (kp [N·m/rad], kv [N·m·s/rad])}``."""
+        return {g.joint_name: (g.kp_Nm_rad, g.kv_Nms_rad) for g in self.gains}
+
+
+def discrete_pd_eigenvalues(
+    inertia_kgm2: float, kp_Nm_rad: float, kv_Nms_rad: float, dt_s: float
+) -> NDArray[np.complex128]:
+    """Eigenvalues of one PD-held joint stepped by semi-implicit Euler (module docstring).
+
+    Args:
+        inertia_kgm2: Joint inertia I in [kg·m²].
+        kp_Nm_rad: Stiffness in [N·m/rad].
+        kv_Nms_rad: Damping in [N·m·s/rad].
+        dt_s: Step in [s].
+
+    Returns:
+        The two eigenvalues of the map (x, dt·v) → (x', dt·v').
+    """
+    a = kp_Nm_rad * dt_s**2 / inertia_kgm2
+    b = kv_Nms_rad * dt_s / inertia_kgm2
+    step = np.array([[1.0 - a, 1.0 - b], [-a, 1.0 - b]])
+    return np.asarray(np.linalg.eigvals(step), dtype=np.complex128)
+
+
+def check_pd_stability(
+    joint_name: str, inertia_kgm2: float, kp_Nm_rad: float, kv_Nms_rad: float, dt_s: float
+) -> None:
+    """Refuse PD gains that diverge at the step dt (bounds in the module docstring).
+
+    Args:
+        joint_name: The joint, for the message.
+        inertia_kgm2: Its inertia I in [kg·m²] (> 0).
+        kp_Nm_rad: Stiffness in [N·m/rad].
+        kv_Nms_rad: Damping in [N·m·s/rad].
+        dt_s: Simulation step in [s].
+
+    Raises:
+        RobotDescriptionError: A negative gain, a non-positive inertia, kv·dt/I ≥ 2,
+            or kp·dt²/I + 2·kv·dt/I ≥ 4; the message gives the joint, I, kp, kv, dt
+            and the bound.
+    """
+    numbers = (
+        f"I = {inertia_kgm2:.4g} kg·m², kp = {kp_Nm_rad:.4g} N·m/rad, "
+        f"kv = {kv_Nms_rad:.4g} N·m·s/rad, dt = {dt_s:.4g} s"
+    )
+    if not inertia_kgm2 > 0.0:
+        raise RobotDescriptionError(f"joint {joint_name!r}: no inertia to hold ({numbers})")
+    if kp_Nm_rad < 0.0 or kv_Nms_rad < 0.0:
+        raise RobotDescriptionError(f"joint {joint_name!r}: negative PD gain ({numbers})")
+    a = kp_Nm_rad * dt_s**2 / inertia_kgm2
+    b = kv_Nms_rad * dt_s / inertia_kgm2
+    if b >= _DAMPING_BOUND:
+        raise RobotDescriptionError(
+            f"joint {joint_name!r}: PD unstable at this step: kv·dt/I = {b:.4g} ≥ 2 ({numbers}); "
+            f"kv must stay below {_DAMPING_BOUND * inertia_kgm2 / dt_s:.4g} N·m·s/rad"
+        )
+    if a + 2.0 * b >= _SUM_BOUND:
+        raise RobotDescriptionError(
+            f"joint {joint_name!r}: PD unstable at this step: kp·dt²/I + 2·kv·dt/I = "
+            f"{a + 2.0 * b:.4g} ≥ 4 ({numbers}); kp must stay below "
+            f"{(_SUM_BOUND - 2.0 * b) * inertia_kgm2 / dt_s**2:.4g} N·m/rad"
+        )
+
+
+def _achieved(inertia: float, kp: float, kv: float) -> tuple[float, float]:
+    if kp <= 0.0:
+        return 0.0, 0.0
+    return float(np.sqrt(kp / inertia)), float(kv / (2.0 * np.sqrt(kp * inertia)))
+
+
+def gains_from_inertia(
+    inertia_by_joint_kgm2: Mapping[str, float],
+    role_by_joint: Mapping[str, str],
+    dt_s: float,
+    rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
+    overrides: Mapping[str, GainOverride] | None = None,
+) -> GainTable:
+    """Gains from per-joint inertias: the rule per role, then the overrides, then the check.
+
+    Args:
+        inertia_by_joint_kgm2: Joint → inertia I in [kg·m²], in the order wanted.
+        role_by_joint: Joint → role.
+        dt_s: Simulation step in [s].
+        rules: Role → (ω_n, ζ); a role without a rule takes :data:`FALLBACK_GAIN_RULE`.
+        overrides: Role or joint name → gains (a joint's own entry wins over its role's).
+
+    Returns:
+        The checked gains.
+
+    Raises:
+        RobotDescriptionError: A gain is unstable at dt (joint and numbers named).
+    """
+    overrides = overrides or {}
+    gains = []
+    for joint, inertia in inertia_by_joint_kgm2.items():
+        role = role_by_joint[joint]
+        if joint in overrides:
+            kp, kv, source = (
+                overrides[joint].kp_Nm_rad,
+                overrides[joint].kv_Nms_rad,
+                "robot.yaml joint",
+            )
+        elif role in overrides:
+            kp, kv, source = (
+                overrides[role].kp_Nm_rad,
+                overrides[role].kv_Nms_rad,
+                "robot.yaml role",
+            )
+        else:
+            rule = rules.get(role, FALLBACK_GAIN_RULE)
+            kp = inertia * rule.omega_n_rad_s**2
+            kv = 2.0 * rule.damping_ratio * inertia * rule.omega_n_rad_s
+            source = "rule"
+        check_pd_stability(joint, inertia, kp, kv, dt_s)
+        omega, zeta = _achieved(inertia, kp, kv)
+        gains.append(DerivedGain(joint, role, inertia, kp, kv, source, omega, zeta))
+    return GainTable(gains=tuple(gains), dt_s=dt_s)
+
+
+def nominal_stance_configuration(robot: RobotModel, roles: RoleTable) -> FloatArray:
+    """The zero pose with each knee at ``stance.knee_bend_rad`` (the IK's seed), base upright.
+
+    Args:
+        robot: The loaded robot.
+        roles: Its joint roles (to find the knees).
+
+    Returns:
+        q of size nq.
+    """
+    angles = robot.neutral_joint_angles_rad()
+    for leg in robot.description.legs:
+        knee = robot.joint_index(roles.joint_of(leg.side, "knee"))
+        angles[knee] = np.clip(
+            robot.description.stance.knee_bend_rad,
+            robot.lower_limits_rad[knee],
+            robot.upper_limits_rad[knee],
+        )
+    return robot.q_from(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), angles)
+
+
+def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
+    """Each actuated joint's diagonal joint-space inertia at q, rotor included, in [kg·m²].
+
+    The CRBA is computed on a copy of the model without armature; the reflected
+    rotor inertia of ``actuators.yaml`` (gear_ratio² × rotor_inertia) is added
+    explicitly, so the result does not depend on whether a pinocchio version's
+    CRBA adds the armature itself.
+
+    Args:
+        robot: The loaded robot.
+        q: Configuration (nq,).
+
+    Returns:
+        Joint → inertia, in the robot's joint order.
+    """
+    pin = import_pinocchio()
+    model = pin.Model(robot.model)
+    model.armature[:] = 0.0
+    data = model.createData()
+    mass_matrix = np.asarray(pin.crba(model, data, q), dtype=float)
+    rotor = robot.armature_kgm2
+    return {
+        name: float(mass_matrix[6 + i, 6 + i] + rotor[i])
+        for i, name in enumerate(robot.joint_names)
+    }
+
+
+def derive_gains(
+    robot: RobotModel,
+    roles: RoleTable,
+    dt_s: float,
+    rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
+) -> GainTable:
+    """The gains of every actuated joint of a robot, ``robot.yaml``'s ``gains:`` applied.
+
+    Args:
+        robot: The loaded robot (its armature set from ``actuators.yaml``, if any).
+        roles: Its joint roles.
+        dt_s: Simulation step in [s].
+        rules: Role → (ω_n, ζ).
+
+    Returns:
+        The checked gains.
+
+    Raises:
+        RobotDescriptionError: A gain is unstable at dt (joint and numbers named).
+    """
+    q = nominal_stance_configuration(robot, roles)
+    inertias = joint_inertias_kgm2(robot, q)
+    role_by_joint = {name: roles.role_of(name) for name in robot.joint_names}
+    return gains_from_inertia(
+        inertias, role_by_joint, dt_s, rules, robot.description.gain_overrides
+    )
