@@ -17,6 +17,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from .cli_robot import robot_app
 from .errors import RunpatternError, SpecError
 
 if TYPE_CHECKING:
@@ -42,6 +43,9 @@ app = typer.Typer(
     help="Running-pattern generation and actuator sizing for humanoid robots.",
     pretty_exceptions_enable=False,
 )
+
+
+app.add_typer(robot_app, name="robot")
 
 
 @app.callback()

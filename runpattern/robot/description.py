@@ -77,6 +77,7 @@ __all__ = [
     "package_share_dir",
     "python_package_dir",
     "read_urdf_names",
+    "robot_description_from_mapping",
 ]
 
 #: The two sides of a humanoid, in the order used everywhere.
@@ -370,7 +371,26 @@ def load_robot_description(path: Path | str) -> RobotDescription:
             lacks (the message lists the valid names, closest first).
     """
     source = Path(path).resolve()
-    parsed = _parse(source)
+    return robot_description_from_mapping(_read(source), source)
+
+
+def robot_description_from_mapping(raw: object, source: Path) -> RobotDescription:
+    """Check an already-read ``robot.yaml`` document; paths resolve relative to ``source``.
+
+    Args:
+        raw: The parsed YAML document.
+        source: Where the document lives (or would live): relative paths start there.
+
+    Returns:
+        The checked description.
+
+    Raises:
+        RobotDescriptionError: As :func:`load_robot_description`.
+    """
+    try:
+        parsed = _RobotFile.model_validate(raw)
+    except ValidationError as exc:
+        raise RobotDescriptionError(f"{source}: invalid robot description: {exc}") from exc
     urdf_path, share_dirs = _resolve_urdf(source, parsed.urdf)
     names = read_urdf_names(urdf_path)
     legs = _legs(source, parsed.legs, names)
@@ -421,17 +441,13 @@ def _check_override_keys(source: Path, parsed: _RobotFile, names: UrdfNames) -> 
             )
 
 
-def _parse(source: Path) -> _RobotFile:
+def _read(source: Path) -> object:
     if not source.is_file():
         raise RobotDescriptionError(f"robot description not found: {source}")
     try:
-        raw = yaml.safe_load(source.read_text(encoding="utf-8"))
+        return yaml.safe_load(source.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
         raise RobotDescriptionError(f"{source}: not valid YAML: {exc}") from exc
-    try:
-        return _RobotFile.model_validate(raw)
-    except ValidationError as exc:
-        raise RobotDescriptionError(f"{source}: invalid robot description: {exc}") from exc
 
 
 def _relative(source: Path, relative: str) -> Path:
