@@ -1,4 +1,4 @@
-"""``runpattern robot check`` and ``runpattern robot init``: parse, call the library, print or write.
+"""``runpattern robot check`` and ``robot init``: parse, call the library, print or write.
 
 Exit codes as the main CLI: 0 success, 2 bad input (one line naming the key or
 the option and the value; no traceback, no file written).

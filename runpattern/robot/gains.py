@@ -23,10 +23,11 @@ eigenvalues inside the unit circle if and only if::
 
     a > 0,   0 < b < 2,   a + 2·b < 4
 
-i.e. kv·dt/I < 2 and kp·dt²/I + 2·kv·dt/I < 4 (kp = 0 leaves one eigenvalue at 1:
-not divergent, but the joint does not hold its angle; it is accepted with b in
-[0, 2)). :func:`check_pd_stability` refuses a gain outside these bounds, naming
-the joint and the numbers. A derived gain has a = (ω_n·dt)² and b = 2ζ·ω_n·dt,
+i.e. kv·dt/I < 2 and kp·dt²/I + 2·kv·dt/I < 4. The edges a = 0 (kp = 0: one
+eigenvalue at 1, the joint drifts but does not diverge) and b = 0 (kv = 0: both
+on the unit circle, undamped) are accepted as not divergent.
+:func:`check_pd_stability` refuses a gain outside these bounds, naming the joint
+and the numbers. A derived gain has a = (ω_n·dt)² and b = 2ζ·ω_n·dt,
 independent of I, so the rule is stable for every joint as soon as ω_n·dt is
 small (ω_n = 100 rad/s, ζ = 0.5 at dt = 1 ms: a = 0.01, b = 0.1).
 """

@@ -54,6 +54,8 @@ DEFAULT_LEG_LENGTH_FRACTION = 0.75
 ARM_MIN_LATERAL_M = 0.05
 #: How many folders above the URDF's are searched for ``package://`` packages.
 _PACKAGE_SEARCH_DEPTH = 4
+#: Links whose origins differ in height by less than this count as level, in [m].
+_SAME_HEIGHT_M = 1e-6
 _PACKAGE_URI = re.compile(r"package://([^/\"']+)/")
 
 
@@ -62,7 +64,7 @@ def package_dirs_for(urdf_path: Path) -> list[Path]:
     text = urdf_path.read_text(encoding="utf-8", errors="replace")
     packages = sorted(set(_PACKAGE_URI.findall(text)))
     found: list[Path] = []
-    for folder in list(urdf_path.parent.parents)[:_PACKAGE_SEARCH_DEPTH] + [urdf_path.parent]:
+    for folder in [*list(urdf_path.parent.parents)[:_PACKAGE_SEARCH_DEPTH], urdf_path.parent]:
         if any((folder / package).is_dir() for package in packages) and folder not in found:
             found.append(folder)
     return found
@@ -85,9 +87,10 @@ def _leg_ends(model: Any, data: Any) -> tuple[int, int]:
         for i, f in enumerate(model.frames)
         if f.type.name == "BODY" and int(f.parentJoint) >= 2
     ]
-    bodies.sort()
     if not bodies:
         raise RobotDescriptionError("urdf: no movable link below the root: no legs to find")
+    # Lowest first; among links at one height (an ankle cross and its foot) the deepest joint.
+    bodies.sort(key=lambda b: (round(b[0] / _SAME_HEIGHT_M), -len(model.supports[b[1]])))
     first = bodies[0][1]
     first_chain = {int(j) for j in model.supports[first]} - {0, 1}
     for _, joint in bodies[1:]:
