@@ -19,6 +19,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from .cli_robot import robot_app
 from .errors import RunpatternError
 
 if TYPE_CHECKING:
@@ -37,6 +38,9 @@ app = typer.Typer(
     help="Running-pattern generation and actuator sizing for humanoid robots.",
     pretty_exceptions_enable=False,
 )
+
+
+app.add_typer(robot_app, name="robot")
 
 
 @app.callback()
