@@ -153,7 +153,7 @@ class WholeBodyKinematics:
         """
         self._sensitivity = np.eye(3)
         time_s = pattern.time_s
-        com_target = pattern.com_position_in_world.copy()
+        com_target = pattern.mass_position_in_world.copy()
         com_target[:, 2] += self.robot.description.pendulum.height_offset_m
         angles = np.tile(self.nominal_rad, (pattern.n_samples, 1))
         self._swing_arms(pattern, angles)

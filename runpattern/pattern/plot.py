@@ -58,7 +58,7 @@ def pattern_figure(pattern: Pattern, gravity_m_s2: float, title: str = "") -> Fi
     ax_z, ax_f, ax_v, ax_x = fig.subplots(4, 1)
     w = _detail_window(pattern)
     t = pattern.time_s[w]
-    z = pattern.com_position_in_world[w, 2]
+    z = pattern.mass_position_in_world[w, 2]
     for ax in (ax_z, ax_f, ax_x):
         _shade_phases(ax, pattern, w)
     ax_z.plot(t, z, "k", lw=2, label="mass height z")
@@ -68,7 +68,7 @@ def pattern_figure(pattern: Pattern, gravity_m_s2: float, title: str = "") -> Fi
     ax_z.legend(loc="upper right", fontsize="small")
     ax_f.plot(t, pattern.ground_force_over_mg(gravity_m_s2)[w], "k")
     ax_f.set_ylabel("F_z / m g")
-    ax_v.plot(pattern.time_s, pattern.com_velocity_in_world[:, 0], "k", label="mass ẋ")
+    ax_v.plot(pattern.time_s, pattern.mass_velocity_in_world[:, 0], "k", label="mass ẋ")
     ax_v.plot(pattern.time_s, pattern.target_speed_m_s, "--", label="desired ẋ_d (ramp)")
     ax_v.set_ylabel("forward speed [m/s]")
     ax_v.legend(loc="lower right", fontsize="small")
@@ -78,9 +78,9 @@ def pattern_figure(pattern: Pattern, gravity_m_s2: float, title: str = "") -> Fi
         pattern.right_foot_position_in_world[w, 0],
     )
     supported = pattern.contact_left[w] | pattern.contact_right[w]
-    relative = np.where(supported, pattern.com_position_in_world[w, 0] - stance, np.nan)
+    relative = np.where(supported, pattern.mass_position_in_world[w, 0] - stance, np.nan)
     ax_x.plot(t, relative, "k", label="x (mass − stance foot)")
-    ax_x.plot(t, pattern.com_position_in_world[w, 1], label="y (lateral sway)")
+    ax_x.plot(t, pattern.mass_position_in_world[w, 1], label="y (lateral sway)")
     ax_x.set_ylabel("horizontal [m]")
     ax_x.set_xlabel("time [s]")
     ax_x.legend(loc="upper right", fontsize="small")
@@ -115,7 +115,7 @@ def walking_figure(pattern: Pattern, title: str = "") -> Figure:
     for axis, ax, name in ((0, ax_x, "x"), (1, ax_y, "y")):
         if zmp is not None:
             ax.plot(t, zmp[:, axis], "--", label=f"ZMP reference {name}")
-        ax.plot(t, pattern.com_position_in_world[:, axis], "k", lw=2, label=f"CoM {name}")
+        ax.plot(t, pattern.mass_position_in_world[:, axis], "k", lw=2, label=f"CoM {name}")
         ax.plot(t, pattern.left_foot_position_in_world[:, axis], lw=1, label=f"left foot {name}")
         ax.plot(t, pattern.right_foot_position_in_world[:, axis], lw=1, label=f"right foot {name}")
         ax.set_ylabel(f"{name} [m]")
@@ -131,7 +131,7 @@ def walking_figure(pattern: Pattern, title: str = "") -> Figure:
                 Rectangle((x - length / 2, y - width / 2), length, width, fill=False, color=colour)
             )
     ax_top.plot(
-        pattern.com_position_in_world[:, 0], pattern.com_position_in_world[:, 1], "k", label="CoM"
+        pattern.mass_position_in_world[:, 0], pattern.mass_position_in_world[:, 1], "k", label="CoM"
     )
     if zmp is not None:
         ax_top.plot(zmp[:, 0], zmp[:, 1], "--", label="ZMP reference")

@@ -358,9 +358,9 @@ def generate_running_pattern(solution: RunningSolution) -> Pattern:
     return Pattern(
         kind=GaitKind.RUN,
         time_s=t,
-        com_position_in_world=mass[0],
-        com_velocity_in_world=mass[1],
-        com_acceleration_in_world=mass[2],
+        mass_position_in_world=mass[0],
+        mass_velocity_in_world=mass[1],
+        mass_acceleration_in_world=mass[2],
         left_foot_position_in_world=feet[Side.LEFT][0],
         right_foot_position_in_world=feet[Side.RIGHT][0],
         left_foot_velocity_in_world=feet[Side.LEFT][1],

@@ -24,11 +24,11 @@ def pattern_frame(pattern: Pattern) -> pd.DataFrame:
     columns: dict[str, object] = {"t": pattern.time_s}
     columns["phase"] = [Phase(int(v)).label for v in pattern.phase]
     for axis, name in enumerate("xyz"):
-        columns[f"com_{name}"] = pattern.com_position_in_world[:, axis]
+        columns[f"com_{name}"] = pattern.mass_position_in_world[:, axis]
     for axis, name in enumerate("xyz"):
-        columns[f"com_v{name}"] = pattern.com_velocity_in_world[:, axis]
+        columns[f"com_v{name}"] = pattern.mass_velocity_in_world[:, axis]
     for axis, name in enumerate("xyz"):
-        columns[f"com_a{name}"] = pattern.com_acceleration_in_world[:, axis]
+        columns[f"com_a{name}"] = pattern.mass_acceleration_in_world[:, axis]
     for side, position in (
         ("left", pattern.left_foot_position_in_world),
         ("right", pattern.right_foot_position_in_world),

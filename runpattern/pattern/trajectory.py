@@ -3,7 +3,7 @@
 A :class:`Pattern` is a time series sampled on a uniform grid. Frames: the world
 frame has x along the running direction, y to the left, z up, origin on the
 ground under the starting centre of mass. The "mass" is the paper's pendulum
-point mass; its height ``com_position_in_world[:, 2]`` is the paper's vertical
+point mass; its height ``mass_position_in_world[:, 2]`` is the paper's vertical
 leg coordinate l (eq. 1), measured from the ground. How that point maps onto a
 particular robot's body is the robot description's business
 (:mod:`runpattern.robot`), not the pattern's.
@@ -52,9 +52,9 @@ class Pattern:
     Attributes:
         kind: Generator that produced the pattern.
         time_s: Sample times in [s], uniform, starting at 0.
-        com_position_in_world: Pendulum-mass position (N, 3) in [m].
-        com_velocity_in_world: Its velocity (N, 3) in [m/s].
-        com_acceleration_in_world: Its acceleration (N, 3) in [m/s^2].
+        mass_position_in_world: Pendulum-mass position (N, 3) in [m].
+        mass_velocity_in_world: Its velocity (N, 3) in [m/s].
+        mass_acceleration_in_world: Its acceleration (N, 3) in [m/s^2].
         left_foot_position_in_world: Left sole centre (N, 3) in [m]; z = 0 on the ground.
         right_foot_position_in_world: Right sole centre (N, 3) in [m].
         left_foot_velocity_in_world: Left sole velocity (N, 3) in [m/s].
@@ -71,9 +71,9 @@ class Pattern:
 
     kind: GaitKind
     time_s: FloatArray
-    com_position_in_world: FloatArray
-    com_velocity_in_world: FloatArray
-    com_acceleration_in_world: FloatArray
+    mass_position_in_world: FloatArray
+    mass_velocity_in_world: FloatArray
+    mass_acceleration_in_world: FloatArray
     left_foot_position_in_world: FloatArray
     right_foot_position_in_world: FloatArray
     left_foot_velocity_in_world: FloatArray
@@ -101,4 +101,4 @@ class Pattern:
 
         F_z = m (z̈ + g) (eq. 2), valid in every phase: it is 0 in flight.
         """
-        return 1.0 + self.com_acceleration_in_world[:, 2] / gravity_m_s2
+        return 1.0 + self.mass_acceleration_in_world[:, 2] / gravity_m_s2

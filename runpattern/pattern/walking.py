@@ -244,9 +244,9 @@ def generate_walking_pattern(params: WalkingParameters) -> Pattern:
     return Pattern(
         kind=GaitKind.WALK,
         time_s=time_s,
-        com_position_in_world=com_position,
-        com_velocity_in_world=np.hstack((cart.velocity_m_s, zeros)),
-        com_acceleration_in_world=np.hstack((cart.acceleration_m_s2, zeros)),
+        mass_position_in_world=com_position,
+        mass_velocity_in_world=np.hstack((cart.velocity_m_s, zeros)),
+        mass_acceleration_in_world=np.hstack((cart.acceleration_m_s2, zeros)),
         left_foot_position_in_world=feet.left_position_in_world,
         right_foot_position_in_world=feet.right_position_in_world,
         left_foot_velocity_in_world=feet.left_velocity_in_world,
@@ -313,7 +313,7 @@ def zmp_tracking(pattern: Pattern, params: WalkingParameters) -> ZmpTracking:
     """
     if pattern.zmp_reference_in_world is None:
         raise PatternError(f"pattern of kind {pattern.kind.value!r} has no ZMP reference")
-    horizontal = pattern.com_position_in_world[:, :2]
-    acceleration = pattern.com_acceleration_in_world[:, :2]
+    horizontal = pattern.mass_position_in_world[:, :2]
+    acceleration = pattern.mass_acceleration_in_world[:, :2]
     zmp = horizontal - (params.com_height_m / params.gravity_m_s2) * acceleration
     return ZmpTracking(zmp, pattern.zmp_reference_in_world)

@@ -96,9 +96,9 @@ def synthetic_pattern(
     return Pattern(
         kind=GaitKind.RUN,
         time_s=t,
-        com_position_in_world=com,
-        com_velocity_in_world=np.gradient(com, t, axis=0),
-        com_acceleration_in_world=zeros,
+        mass_position_in_world=com,
+        mass_velocity_in_world=np.gradient(com, t, axis=0),
+        mass_acceleration_in_world=zeros,
         left_foot_position_in_world=left,
         right_foot_position_in_world=right,
         left_foot_velocity_in_world=np.gradient(left, t, axis=0),

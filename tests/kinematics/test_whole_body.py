@@ -25,7 +25,7 @@ def _check_tracks_pattern(robot: RobotModel, pattern, trajectory):
     for k in range(pattern.n_samples):
         q = trajectory.configuration(k)
         com = robot.com_in_world(q)
-        wanted = pattern.com_position_in_world[k] + np.array([0.0, 0.0, offset])
+        wanted = pattern.mass_position_in_world[k] + np.array([0.0, 0.0, offset])
         assert np.linalg.norm(com - wanted) < COM_TOL_M
         feet = (pattern.left_foot_position_in_world[k], pattern.right_foot_position_in_world[k])
         for side, foot in zip(("left", "right"), feet, strict=True):

@@ -77,7 +77,7 @@ def test_swing_foot_stays_within_a_straight_leg(pattern: Pattern) -> None:
     quintic swing it reached 0.74 m). The ramp's transient is the robot check's job."""
     steady = pattern.time_s > pattern.time_s[-1] - 1.2  # the last two strides [s]
     for foot in (pattern.left_foot_position_in_world, pattern.right_foot_position_in_world):
-        relative = (foot - pattern.com_position_in_world)[steady]
+        relative = (foot - pattern.mass_position_in_world)[steady]
         assert np.hypot(relative[:, 0], relative[:, 2]).max() < 0.68  # [m]
 
 
@@ -86,7 +86,7 @@ def test_mass_velocity_and_acceleration_continuous_at_landing(pattern: Pattern) 
     dt = pattern.dt_s
     flight = pattern.phase == Phase.FLIGHT
     _, landings = _edges(flight)
-    vel, acc = pattern.com_velocity_in_world, pattern.com_acceleration_in_world
+    vel, acc = pattern.mass_velocity_in_world, pattern.mass_acceleration_in_world
     for i in landings[landings + 2 < pattern.n_samples]:
         jump_v = np.abs(vel[i + 1] - vel[i])
         jump_a = np.abs(acc[i + 1] - acc[i])
@@ -99,8 +99,8 @@ def test_mass_velocity_and_acceleration_continuous_at_landing(pattern: Pattern) 
 def test_positions_integrate_velocities(pattern: Pattern) -> None:
     dt = pattern.dt_s
     for pos, vel in (
-        (pattern.com_position_in_world, pattern.com_velocity_in_world),
-        (pattern.com_velocity_in_world, pattern.com_acceleration_in_world),
+        (pattern.mass_position_in_world, pattern.mass_velocity_in_world),
+        (pattern.mass_velocity_in_world, pattern.mass_acceleration_in_world),
         (pattern.left_foot_position_in_world, pattern.left_foot_velocity_in_world),
     ):
         trapezoid = pos[0] + np.concatenate(
@@ -124,13 +124,13 @@ def test_takeoff_speed_settles_at_the_solved_steady_speed(
 ) -> None:
     flight = pattern.phase == Phase.FLIGHT
     takeoffs, _ = _edges(flight)
-    speeds = pattern.com_velocity_in_world[takeoffs, 0]
+    speeds = pattern.mass_velocity_in_world[takeoffs, 0]
     # |λ|^8 ≈ 0.02 after the ramp: the last takeoffs are within 2 % of the fixed point.
     assert speeds[-1] == pytest.approx(table1_solution.sagittal.steady_speed_m_s, rel=0.02)
 
 
 def test_arm_swing_follows_eq24(pattern: Pattern) -> None:
-    x = pattern.com_position_in_world[:, 0]
+    x = pattern.mass_position_in_world[:, 0]
     expected = -0.6 * (pattern.left_foot_position_in_world[:, 0] - x)
     np.testing.assert_allclose(pattern.left_wrist_x_in_waist, expected, atol=1e-15)
 

@@ -67,7 +67,7 @@ def test_speed_over_the_steady_steps(pattern: Pattern, params: WalkingParameters
     # Average CoM speed over each stride (two steps) of steps 3..7 of 10: 0.5 m/s to 1 %.
     # Measured: 0.4974, 0.4997, 0.49996, 0.499995, 0.4990 m/s.
     plan = footstep_plan(params)
-    x = pattern.com_position_in_world[:, 0]
+    x = pattern.mass_position_in_world[:, 0]
     for k in range(2, 7):
         start = plan.walk_start_time_s + k * params.step_period_s
         i, j = (
@@ -78,8 +78,8 @@ def test_speed_over_the_steady_steps(pattern: Pattern, params: WalkingParameters
 
 
 def test_starts_and_ends_at_rest(pattern: Pattern, params: WalkingParameters) -> None:
-    velocity = pattern.com_velocity_in_world
-    acceleration = pattern.com_acceleration_in_world
+    velocity = pattern.mass_velocity_in_world
+    acceleration = pattern.mass_acceleration_in_world
     # The preview sees the first reference change only within its window: exact rest before.
     still = pattern.time_s < params.stand_time_s - params.preview_window_s
     assert np.any(still)
@@ -92,7 +92,7 @@ def test_starts_and_ends_at_rest(pattern: Pattern, params: WalkingParameters) ->
     # It ends between the feet, which stand side by side (1 mm).
     plan = footstep_plan(params)
     np.testing.assert_allclose(
-        pattern.com_position_in_world[-1, :2],
+        pattern.mass_position_in_world[-1, :2],
         [(params.n_steps - 1) * plan.step_length_m, 0.0],
         atol=1e-3,
     )
@@ -116,8 +116,8 @@ def test_target_speed_is_zero_while_standing(pattern: Pattern, params: WalkingPa
 def test_com_height_is_the_pendulum_coordinate() -> None:
     params = WalkingParameters(com_height_m=0.8, height_offset_m=0.279)
     pattern = generate_walking_pattern(params)
-    np.testing.assert_allclose(pattern.com_position_in_world[:, 2], 0.521, atol=1e-15)
-    np.testing.assert_array_equal(pattern.com_velocity_in_world[:, 2], 0.0)
+    np.testing.assert_allclose(pattern.mass_position_in_world[:, 2], 0.521, atol=1e-15)
+    np.testing.assert_array_equal(pattern.mass_velocity_in_world[:, 2], 0.0)
     np.testing.assert_array_equal(pattern.ground_force_over_mg(params.gravity_m_s2), 1.0)
 
 
@@ -151,8 +151,8 @@ def test_zmp_of_generated_com_tracks_the_reference(
     # The ZMP is the cart-table formula applied to the stored CoM (hand check, one sample).
     i = pattern.n_samples // 2
     expected = (
-        pattern.com_position_in_world[i, :2]
-        - params.com_height_m / params.gravity_m_s2 * pattern.com_acceleration_in_world[i, :2]
+        pattern.mass_position_in_world[i, :2]
+        - params.com_height_m / params.gravity_m_s2 * pattern.mass_acceleration_in_world[i, :2]
     )
     np.testing.assert_allclose(tracking.zmp_in_world[i], expected, atol=1e-15)
 
@@ -166,7 +166,7 @@ def test_zmp_stays_in_the_support_polygon(pattern: Pattern, params: WalkingParam
 
 
 def test_arm_swing_follows_eq_24(pattern: Pattern, params: WalkingParameters) -> None:
-    relative = pattern.left_foot_position_in_world[:, 0] - pattern.com_position_in_world[:, 0]
+    relative = pattern.left_foot_position_in_world[:, 0] - pattern.mass_position_in_world[:, 0]
     np.testing.assert_allclose(pattern.left_wrist_x_in_waist, params.arm_swing_gain * relative)
 
 

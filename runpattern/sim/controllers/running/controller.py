@@ -326,9 +326,9 @@ class StabilisedController(Controller):
         k = min(round(t / self._dt_s), self._q_ref.shape[0] - 1)
         j = min(round(t / self.pattern.dt_s), self.pattern.n_samples - 1)
         gravity = np.array([0.0, 0.0, self.solution.problem.gravity_m_s2])
-        total = self._mass_kg * (self.pattern.com_acceleration_in_world[j] + gravity)
+        total = self._mass_kg * (self.pattern.mass_acceleration_in_world[j] + gravity)
         y_left, y_right = state.sole_position_in_world[:, 1]
-        com_y = self.pattern.com_position_in_world[j, 1]
+        com_y = self.pattern.mass_position_in_world[j, 1]
         left = float(np.clip((com_y - y_right) / (y_left - y_right), 0.0, 1.0))
         for side, share in ((Side.LEFT, left), (Side.RIGHT, 1.0 - left)):
             leg = side.index

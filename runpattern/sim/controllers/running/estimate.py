@@ -50,7 +50,7 @@ class MeasuredState:
         base_rpy_rad: Base roll, pitch, yaw (3,) in [rad].
         base_angular_velocity_in_world: (3,) in [rad/s].
         com_in_world: Whole-body CoM (3,) in [m].
-        com_velocity_in_world: Its velocity (3,) in [m/s].
+        mass_velocity_in_world: Its velocity (3,) in [m/s].
         sole_position_in_world: Sole centres, (2, 3) in [m], rows left, right.
         sole_rotation_in_world: Sole orientations, (2, 3, 3).
         sole_velocity_in_world: Sole origin velocities, (2, 3) in [m/s].
@@ -73,7 +73,7 @@ class MeasuredState:
     base_rpy_rad: FloatArray
     base_angular_velocity_in_world: FloatArray
     com_in_world: FloatArray
-    com_velocity_in_world: FloatArray
+    mass_velocity_in_world: FloatArray
     sole_position_in_world: FloatArray
     sole_rotation_in_world: FloatArray
     sole_velocity_in_world: FloatArray
@@ -162,7 +162,7 @@ class StateEstimator:
             base_rpy_rad=np.asarray(base.rpy_rad, dtype=float),
             base_angular_velocity_in_world=np.asarray(base.angular_velocity_in_world, dtype=float),
             com_in_world=com,
-            com_velocity_in_world=com_velocity,
+            mass_velocity_in_world=com_velocity,
             sole_position_in_world=np.array(positions),
             sole_rotation_in_world=np.array(rotations),
             sole_velocity_in_world=np.array(velocities),

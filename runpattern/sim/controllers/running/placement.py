@@ -156,20 +156,20 @@ class PlacementPlanner:
     def predict_from_flight(
         self,
         com_in_world: FloatArray,
-        com_velocity_in_world: FloatArray,
+        mass_velocity_in_world: FloatArray,
         desired_speed_m_s: float,
         landing_side: Side,
     ) -> TouchdownPrediction:
         """Touchdown prediction in flight (ballistic CoM)."""
-        t_fl = self.flight_time_s(float(com_in_world[2]), float(com_velocity_in_world[2]))
+        t_fl = self.flight_time_s(float(com_in_world[2]), float(mass_velocity_in_world[2]))
         return self._prediction(
-            t_fl, com_in_world, com_velocity_in_world, desired_speed_m_s, landing_side
+            t_fl, com_in_world, mass_velocity_in_world, desired_speed_m_s, landing_side
         )
 
     def predict_from_support(
         self,
         com_in_world: FloatArray,
-        com_velocity_in_world: FloatArray,
+        mass_velocity_in_world: FloatArray,
         stance_foot_in_world: FloatArray,
         time_since_touchdown_s: float,
         desired_speed_m_s: float,
@@ -183,7 +183,7 @@ class PlacementPlanner:
         v = self.solution.vertical
         rel, vel = self.takeoff_state(
             com_in_world[:2] - stance_foot_in_world[:2],
-            com_velocity_in_world[:2],
+            mass_velocity_in_world[:2],
             time_since_touchdown_s,
         )
         remaining = max(v.support_time_s - time_since_touchdown_s, 0.0)
@@ -219,16 +219,16 @@ class PlacementPlanner:
         self,
         flight_s: float,
         com_in_world: FloatArray,
-        com_velocity_in_world: FloatArray,
+        mass_velocity_in_world: FloatArray,
         desired_speed_m_s: float,
         landing_side: Side,
     ) -> TouchdownPrediction:
         g = self.solution.problem.gravity_m_s2
-        com_td = com_in_world + com_velocity_in_world * flight_s
+        com_td = com_in_world + mass_velocity_in_world * flight_s
         com_td[2] -= 0.5 * g * flight_s**2
-        offsets = self.offsets_m(com_velocity_in_world[:2], desired_speed_m_s, landing_side)
+        offsets = self.offsets_m(mass_velocity_in_world[:2], desired_speed_m_s, landing_side)
         foot = np.array([com_td[0] - offsets[0], com_td[1] - offsets[1], 0.0])
-        return TouchdownPrediction(flight_s, com_td, foot, com_velocity_in_world.copy())
+        return TouchdownPrediction(flight_s, com_td, foot, mass_velocity_in_world.copy())
 
 
 def predict_touchdown(
@@ -254,7 +254,7 @@ def predict_touchdown(
     """
     other = side.other
     speed = planner.desired_speed_m_s(phases.step_index)
-    com, velocity = state.com_in_world, state.com_velocity_in_world
+    com, velocity = state.com_in_world, state.mass_velocity_in_world
     if phases.in_stance(other):
         return planner.predict_from_support(
             com, velocity, state.sole_position_in_world[other.index],

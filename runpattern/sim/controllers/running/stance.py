@@ -122,7 +122,7 @@ def vertical_force_N(
     zdot_ref = v.alpha_m * v.omega_rad_s * cos
     feedforward = mass_kg * (v.gravity_m_s2 - v.alpha_m * v.omega_rad_s**2 * sin)
     feedback = gains.height_kp_N_m * (z_ref - state.com_in_world[2]) + gains.height_kv_Ns_m * (
-        zdot_ref - state.com_velocity_in_world[2]
+        zdot_ref - state.mass_velocity_in_world[2]
     )
     return float(feedforward + feedback)
 
