@@ -17,6 +17,10 @@ With G = T_target · T(0)⁻¹ = exp(ξ₁θ₁)···exp(ξ₆θ₆) (product o
 
 Each subproblem has up to two solutions; the one nearest the reference angles
 (the previous sample's) is kept, which keeps the branch along a trajectory.
+
+:meth:`AnalyticLegIK.solve_batch` runs the same steps on arrays of N poses at
+once (numpy over the samples, no Python loop); it gives the per-sample
+:meth:`AnalyticLegIK.solve`'s angles to round-off (1e-12 rad, tested).
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ from numpy.typing import NDArray
 
 from runpattern.errors import ReachError
 
-from .leg_ik import LegChain, LegIK, axes_meet
+from .leg_ik import LegChain, LegIK, ReachShortfall, axes_meet
 
 __all__ = ["AnalyticLegIK", "subproblem_1", "subproblem_2", "subproblem_3"]
 
@@ -40,6 +44,8 @@ _N_LEG_JOINTS = 6
 _ON_AXIS_M = 1e-12
 #: Round-off allowed on a cosine or a squared length before a target counts as unreachable.
 _ROUNDOFF = 1e-12
+#: What each step of the closed form fails on, in solve order (the ReachError detail).
+_STAGE_DETAILS = ("hip-to-ankle distance", "ankle orientation", "hip orientation")
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -285,6 +291,134 @@ class AnalyticLegIK(LegIK):
         pitch = subproblem_1(axes[2], hip, off_axis_3, target)
         return yaw, roll, pitch
 
+    # ------------------------------------------------------------ batched (N samples)
+
+    def solve_batch_clamped(
+        self,
+        time_s: FloatArray,
+        sole_position_in_body: FloatArray,
+        sole_rotation_in_body: FloatArray,
+        reference_rad: FloatArray | None = None,
+    ) -> tuple[FloatArray, ReachShortfall]:
+        """The closed form on N poses at once; see :meth:`LegIK.solve_batch_clamped`.
+
+        The steps of :meth:`solve` on arrays: a pose out of reach gets the knee at
+        the end of its range and the ankle and hip at the nearest reachable
+        orientation, and its shortfall is returned, not raised.
+        """
+        n_samples = len(time_s)
+        if reference_rad is None:
+            reference_rad = np.tile(self.chain.seed_rad, (n_samples, 1))
+        rotation = np.asarray(sole_rotation_in_body, dtype=float)
+        g_rot = rotation @ self.chain.sole_rotation_in_body.T
+        g_trans = sole_position_in_body - _apply(g_rot, self.chain.sole_position_in_body)
+        knee, knee_excess = self._knee_batch(g_rot, g_trans, reference_rad)
+        ankle, ankle_excess = self._ankle_batch(g_rot, g_trans, knee, reference_rad)
+        hip, hip_excess = self._hip_batch(g_rot, g_trans, knee, ankle, reference_rad)
+        angles = np.column_stack([*hip, knee, *ankle])
+        angles = _wrap_near_batch(angles, reference_rad)
+        excess = np.stack([knee_excess, ankle_excess, hip_excess])
+        failing = excess > 0.0
+        stage = np.argmax(failing, axis=0)
+        shortfall = ReachShortfall(
+            excess_m=np.where(failing.any(axis=0), excess[stage, np.arange(n_samples)], 0.0),
+            detail_index=stage.astype(np.int64),
+            details=_STAGE_DETAILS,
+        )
+        return angles, shortfall
+
+    def _screw_batch(self, index: int, angle: FloatArray, point: FloatArray) -> FloatArray:
+        """exp(ξ_index · angle) applied to points: angles (N,), points (N, 3) or (3,)."""
+        lever = point - self.chain.points_in_body[index]
+        return (
+            point
+            + np.sin(angle)[:, None] * (lever @ self._skew[index].T)
+            + (1.0 - np.cos(angle))[:, None] * (lever @ self._skew_sq[index].T)
+        )
+
+    def _knee_batch(
+        self, g_rot: FloatArray, g_trans: FloatArray, reference: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """Knee angles (N,) and the hip-to-ankle distance's excess (N,) in [m]."""
+        ankle_target = _apply(g_rot, self.ankle_in_body) + g_trans
+        distance = np.linalg.norm(ankle_target - self.hip_in_body, axis=1)
+        axis, point = self.chain.axes_in_body[3], self.chain.points_in_body[3]
+        # Subproblem 3 with p = A, q = H: everything but the distance is geometry.
+        theta_0, u_sq, v_sq = _turn_angle(
+            axis, self.ankle_in_body - point, self.hip_in_body - point
+        )
+        r_u, r_v = math.sqrt(max(u_sq, 0.0)), math.sqrt(max(v_sq, 0.0))
+        height = float(axis @ (self.ankle_in_body - self.hip_in_body))
+        in_plane = np.sqrt(np.maximum(distance**2 - height**2, 0.0))
+        too_far = distance - math.hypot(r_u + r_v, height)
+        too_near = math.hypot(abs(r_u - r_v), height) - distance
+        excess = np.where(
+            in_plane > r_u + r_v, too_far, np.where(in_plane < abs(r_u - r_v), too_near, 0.0)
+        )
+        cosine = np.clip((r_u**2 + r_v**2 - in_plane**2) / (2.0 * r_u * r_v), -1.0, 1.0)
+        spread = np.arccos(cosine)
+        ref = reference[:, 3]
+        first = _wrap_near_batch(theta_0 + spread, ref)
+        second = _wrap_near_batch(theta_0 - spread, ref)
+        low, high = self.chain.lower_limits_rad[3], self.chain.upper_limits_rad[3]
+        violation_1 = np.maximum(np.maximum(low - first, 0.0), first - high)
+        violation_2 = np.maximum(np.maximum(low - second, 0.0), second - high)
+        # min() over (violation, distance) keeps the first on a tie.
+        take_second = (violation_2 < violation_1) | (
+            (violation_2 == violation_1) & (np.abs(second - ref) < np.abs(first - ref))
+        )
+        return np.where(take_second, second, first), excess
+
+    def _ankle_batch(
+        self, g_rot: FloatArray, g_trans: FloatArray, knee: FloatArray, reference: FloatArray
+    ) -> tuple[tuple[FloatArray, FloatArray], FloatArray]:
+        """(θ₅, θ₆) arrays (N,) and the ankle orientation's shortfall (N,) in [m]."""
+        hip_seen_from_sole = _apply_transpose(g_rot, self.hip_in_body - g_trans)
+        hip_after_knee = self._screw_batch(3, -knee, self.hip_in_body)
+        theta_6, theta_5, shortfall = _subproblem_2_batch(
+            self.chain.axes_in_body[5],
+            self.chain.axes_in_body[4],
+            self.ankle_in_body,
+            hip_after_knee,
+            hip_seen_from_sole,
+        )
+        # Solutions are (−θ₆, −θ₅); return (θ₅, θ₆).
+        pair = _nearest_pair_batch(-theta_5, -theta_6, reference[:, 4], reference[:, 5])
+        return pair, shortfall
+
+    def _hip_batch(
+        self,
+        g_rot: FloatArray,
+        g_trans: FloatArray,
+        knee: FloatArray,
+        ankle: tuple[FloatArray, FloatArray],
+        reference: FloatArray,
+    ) -> tuple[tuple[FloatArray, FloatArray, FloatArray], FloatArray]:
+        """(yaw, roll, pitch) arrays (N,) and the hip orientation's shortfall (N,) in [m]."""
+        axes = self.chain.axes_in_body
+        hip = self.hip_in_body
+
+        def hip_rotation(point: FloatArray) -> FloatArray:
+            moved = self._screw_batch(3, -knee, point)
+            moved = self._screw_batch(4, -ankle[0], moved)
+            moved = self._screw_batch(5, -ankle[1], moved)
+            return _apply(g_rot, moved) + g_trans
+
+        on_axis_3 = hip + axes[2]
+        yaw_2, roll_2, shortfall = _subproblem_2_batch(
+            axes[0],
+            axes[1],
+            hip,
+            np.broadcast_to(on_axis_3, (*knee.shape, 3)),
+            hip_rotation(on_axis_3),
+        )
+        yaw, roll = _nearest_pair_batch(yaw_2, roll_2, reference[:, 0], reference[:, 1])
+        off_axis_3 = hip + self._across_axis_3
+        target = self._screw_batch(0, -yaw, hip_rotation(off_axis_3))
+        target = self._screw_batch(1, -roll, target)
+        pitch = _subproblem_1_batch(axes[2], hip, off_axis_3, target)
+        return (yaw, roll, pitch), shortfall
+
     def _limit_violation(self, angle: float, index: int) -> float:
         low, high = self.chain.lower_limits_rad[index], self.chain.upper_limits_rad[index]
         return float(max(low - angle, 0.0, angle - high))
@@ -321,3 +455,96 @@ def _perpendicular(axis: FloatArray) -> FloatArray:
     trial = np.eye(3)[int(np.argmin(np.abs(axis)))]
     normal = _cross(axis, trial)
     return normal / np.linalg.norm(normal)
+
+
+# ---------------------------------------------------------------- batched helpers
+
+
+def _apply(rotations: FloatArray, points: FloatArray) -> FloatArray:
+    """R_k · p_k for rotations (N, 3, 3) (or one (3, 3)) and points (N, 3) (or one (3,))."""
+    return np.einsum("...ij,...j->...i", rotations, points)
+
+
+def _apply_transpose(rotations: FloatArray, points: FloatArray) -> FloatArray:
+    """R_kᵀ · p_k, shapes as :func:`_apply`."""
+    return np.einsum("...ji,...j->...i", rotations, points)
+
+
+def _rows_dot(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise dot product of (N, 3) arrays (or a (3,) broadcast against them)."""
+    return np.asarray(np.sum(a * b, axis=-1), dtype=np.float64)
+
+
+def _wrap_near_batch(angle_rad: FloatArray, reference_rad: FloatArray) -> FloatArray:
+    """:func:`_wrap_near` elementwise."""
+    return reference_rad + (angle_rad - reference_rad + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def _turn_angle_batch(
+    axis: FloatArray, u: FloatArray, v: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`_turn_angle` for rows of u and v (N, 3) about one axis (3,)."""
+    wu = u @ axis
+    wv = v @ axis
+    across_dot = _rows_dot(u, v) - wu * wv
+    triple = np.cross(u, v) @ axis
+    u_sq = _rows_dot(u, u) - wu * wu
+    v_sq = _rows_dot(v, v) - wv * wv
+    return np.arctan2(triple, across_dot), u_sq, v_sq
+
+
+def _subproblem_1_batch(
+    axis: FloatArray, point_on_axis: FloatArray, p: FloatArray, q: FloatArray
+) -> FloatArray:
+    """:func:`subproblem_1` for rows of p and q (N, 3) (p may be one (3,))."""
+    lever_p = np.broadcast_to(p - point_on_axis, q.shape)
+    angle, u_sq, v_sq = _turn_angle_batch(axis, lever_p, q - point_on_axis)
+    return np.where(np.minimum(u_sq, v_sq) < _ON_AXIS_M**2, 0.0, angle)
+
+
+def _subproblem_2_batch(
+    axis_1: FloatArray, axis_2: FloatArray, meet: FloatArray, p: FloatArray, q: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`subproblem_2` for rows of p and q (N, 3).
+
+    Returns:
+        θ₁ and θ₂, each (N, 2) (the +γ solution first, as :func:`subproblem_2`
+        lists them; both the same where there is one), and the shortfall (N,) in [m].
+        Where unsolvable, the solutions are those of the nearest solvable target (γ = 0).
+    """
+    u = p - meet
+    v = q - meet
+    cos_12 = float(axis_1 @ axis_2)
+    denominator = cos_12**2 - 1.0
+    alpha = (cos_12 * (u @ axis_2) - v @ axis_1) / denominator
+    beta = (cos_12 * (v @ axis_1) - u @ axis_2) / denominator
+    normal = _cross(axis_1, axis_2)
+    u_sq = _rows_dot(u, u)
+    gamma_sq = (u_sq - alpha**2 - beta**2 - 2.0 * alpha * beta * cos_12) / (normal @ normal)
+    unsolvable = gamma_sq < -_ROUNDOFF * np.maximum(1.0, u_sq)
+    shortfall = np.where(
+        unsolvable, np.sqrt(np.maximum(-gamma_sq, 0.0)) * np.linalg.norm(normal), 0.0
+    )
+    gamma = np.sqrt(np.maximum(gamma_sq, 0.0))
+    theta_1, theta_2 = np.empty((len(u), 2)), np.empty((len(u), 2))
+    for column, sign in enumerate((1.0, -1.0)):
+        z = alpha[:, None] * axis_1 + beta[:, None] * axis_2 + (sign * gamma)[:, None] * normal
+        theta_2[:, column] = _subproblem_1_batch(axis_2, np.zeros(3), u, z)
+        theta_1[:, column] = _subproblem_1_batch(axis_1, np.zeros(3), z, v)
+    return theta_1, theta_2, shortfall
+
+
+def _nearest_pair_batch(
+    first: FloatArray, second: FloatArray, reference_1: FloatArray, reference_2: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Per row, the solution pair nearest the references, as ``_nearest_pair``.
+
+    ``first`` and ``second`` (N, 2) hold the two solutions' angles in columns; the
+    references are (N,) in [rad]. On a tie the first solution is kept, as min() does.
+    """
+    cost = (_wrap_near_batch(first, reference_1[:, None]) - reference_1[:, None]) ** 2 + (
+        _wrap_near_batch(second, reference_2[:, None]) - reference_2[:, None]
+    ) ** 2
+    take = (cost[:, 1] < cost[:, 0]).astype(np.intp)
+    rows = np.arange(len(take))
+    return first[rows, take], second[rows, take]

@@ -16,22 +16,28 @@ Two solvers share the interface :class:`LegIK`:
   pinocchio's frame Jacobian, for any other leg.
 
 :func:`make_leg_ik` picks the analytic one when the geometry allows it.
+
+Besides the per-sample :meth:`LegIK.solve` (what controllers call each step),
+:meth:`LegIK.solve_batch` takes N poses at once. The closed form overrides it
+with array arithmetic; the default here loops over the samples.
 """
 
 from __future__ import annotations
 
 import abc
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
+from runpattern.errors import ReachError
 from runpattern.robot.model import RobotModel
 
 __all__ = [
     "AXES_MEET_TOLERANCE_M",
     "LegChain",
     "LegIK",
+    "ReachShortfall",
     "axes_meet",
     "make_leg_ik",
     "rotation_about_axis",
@@ -187,6 +193,44 @@ class LegChain:
         )
 
 
+@dataclass(frozen=True)
+class ReachShortfall:
+    """How far each pose of a batched leg solve lies out of the leg's reach.
+
+    Attributes:
+        excess_m: Per sample (N,), in [m]: 0 where the pose is reachable, else how far
+            its target lies beyond reach at the first step of the solve that fails.
+        detail_index: Per sample (N,), index into ``details`` of that step (unused
+            where ``excess_m`` is 0).
+        details: What each step fails on, e.g. ``"hip-to-ankle distance"``.
+    """
+
+    excess_m: FloatArray
+    detail_index: NDArray[np.int64]
+    details: tuple[str, ...] = field(default=("",))
+
+    @classmethod
+    def none(cls, n_samples: int) -> ReachShortfall:
+        """Every one of ``n_samples`` poses reachable."""
+        return cls(np.zeros(n_samples), np.zeros(n_samples, dtype=np.int64))
+
+    @property
+    def any(self) -> bool:
+        """Whether some pose is out of reach."""
+        return bool(np.any(self.excess_m > 0.0))
+
+    def first_sample(self) -> int | None:
+        """Index of the first pose out of reach, or None."""
+        out = np.flatnonzero(self.excess_m > 0.0)
+        return int(out[0]) if out.size else None
+
+    def error(self, k: int, time_s: float, limb: str) -> ReachError:
+        """The error of sample ``k`` (out of reach), as the per-sample solve raises it."""
+        return ReachError(
+            time_s, limb, float(self.excess_m[k]), self.details[int(self.detail_index[k])]
+        )
+
+
 class LegIK(abc.ABC):
     """Inverse kinematics of one leg: sole pose relative to the body → joint angles.
 
@@ -224,6 +268,68 @@ class LegIK(abc.ABC):
         Raises:
             ReachError: The pose is out of the leg's reach.
         """
+
+    def solve_batch(
+        self,
+        time_s: FloatArray,
+        sole_position_in_body: FloatArray,
+        sole_rotation_in_body: FloatArray,
+        reference_rad: FloatArray | None = None,
+    ) -> FloatArray:
+        """Joint angles for N sole poses at once.
+
+        Args:
+            time_s: Sample times (N,) in [s], for the error message.
+            sole_position_in_body: Target sole origins (N, 3) in [m], body frame.
+            sole_rotation_in_body: Target sole orientations, (N, 3, 3), or one (3, 3)
+                for every sample.
+            reference_rad: Angles each sample stays close to, (N, n) in [rad]; None:
+                no per-sample reference (the closed form takes the branch nearest the
+                chain's seed; a numeric solver warm-starts each sample from the one
+                before, the first from the seed).
+
+        Returns:
+            The leg angles (N, n) in [rad].
+
+        Raises:
+            ReachError: Naming the first sample out of reach, as :meth:`solve` would.
+        """
+        angles, shortfall = self.solve_batch_clamped(
+            time_s, sole_position_in_body, sole_rotation_in_body, reference_rad
+        )
+        k = shortfall.first_sample()
+        if k is not None:
+            raise shortfall.error(k, float(time_s[k]), self.chain.limb)
+        return angles
+
+    def solve_batch_clamped(
+        self,
+        time_s: FloatArray,
+        sole_position_in_body: FloatArray,
+        sole_rotation_in_body: FloatArray,
+        reference_rad: FloatArray | None = None,
+    ) -> tuple[FloatArray, ReachShortfall]:
+        """:meth:`solve_batch` returning each pose's shortfall instead of raising.
+
+        A pose out of reach gets the nearest angles the solver has.
+
+        This default loops over :meth:`solve`, so it raises ReachError at the first
+        pose out of reach; the closed form overrides it with a clamped solve.
+
+        Returns:
+            The angles (N, n) in [rad] and each sample's shortfall.
+        """
+        n_samples = len(time_s)
+        rotations = np.broadcast_to(sole_rotation_in_body, (n_samples, 3, 3))
+        if reference_rad is None:
+            angles = self.solve_trajectory(time_s, sole_position_in_body, rotations)
+        else:
+            angles = np.empty((n_samples, self.chain.n_joints))
+            for k in range(n_samples):
+                angles[k] = self.solve(
+                    sole_position_in_body[k], rotations[k], reference_rad[k], float(time_s[k])
+                )
+        return angles, ReachShortfall.none(n_samples)
 
     def solve_trajectory(
         self,

@@ -18,6 +18,27 @@ the pendulum mass (sec. 3.1). Here, for every sample:
   by a Broyden estimate of d(CoM)/d(body), which brings it from about ten
   iterations per sample to about three.
 
+Two implementations of that iteration:
+
+* :meth:`WholeBodyKinematics.solve`, batched: every sample iterates at once, on
+  arrays (closed-form legs on N poses, the CoM of N configurations by
+  :class:`~.centre_of_mass.BatchCentreOfMass`, one Broyden estimate per sample,
+  each starting at the identity and the body guessed from the CoM offset of the
+  legs' seed). Samples leave the iteration as they converge. During the
+  iteration a leg pose out of reach is clamped (its shortfall kept), so a poor
+  first guess cannot stop it; a sample still out of reach at its final body
+  position raises the ReachError the per-sample path raises. The closed form's
+  branch is the one nearest the seed at the first evaluation and nearest the
+  sample's own previous angles after; a numeric leg warm-starts from the sample
+  before at the first evaluation and from its own previous angles after.
+* :meth:`WholeBodyKinematics.solve_per_sample`, the reference: one sample after
+  the other, the body guessed from the previous sample's CoM offset, the
+  Broyden estimate kept from sample to sample, each leg branch nearest the
+  previous sample's angles.
+
+Both stop at the same CoM tolerance, so they agree to it (angles to about
+10 rad/m times the tolerance; tested at 1e-9 rad with a 1e-12 m tolerance).
+
 Joint rates are central finite differences of the angles on the pattern's
 uniform grid (second order at the ends too), consistent with the angles.
 """
@@ -36,7 +57,8 @@ from runpattern.robot.description import SIDES
 from runpattern.robot.model import IDENTITY_QUATERNION_XYZW, RobotModel
 
 from .arm_swing import ArmSwing
-from .leg_ik import LegIK, make_leg_ik
+from .centre_of_mass import BatchCentreOfMass
+from .leg_ik import LegIK, ReachShortfall, make_leg_ik
 
 __all__ = [
     "COM_TOLERANCE_M",
@@ -47,6 +69,8 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+IndexArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
 
 #: CoM position error at which the body-position iteration stops, in [m].
 COM_TOLERANCE_M = 1e-9
@@ -55,8 +79,13 @@ MAX_COM_ITERATIONS = 50
 #: Smallest body step used to refine the CoM sensitivity, in [m]; below it the
 #: CoM change is mostly round-off.
 BROYDEN_MIN_STEP_M = 1e-7
-#: Samples between progress callbacks of :meth:`WholeBodyKinematics.solve`.
+#: Samples between progress callbacks of :meth:`WholeBodyKinematics.solve_per_sample`.
 PROGRESS_EVERY = 250
+#: Samples between those :meth:`WholeBodyKinematics.solve` iterates first, to start
+#: every other sample from their interpolated solution.
+COARSE_STRIDE = 10
+#: Body displacement of the finite differences giving d(CoM)/d(body), in [m].
+JACOBIAN_STEP_M = 1e-6
 #: Round-off allowed beyond a joint limit, in [rad].
 LIMIT_ROUNDOFF_RAD = 1e-9
 
@@ -110,6 +139,7 @@ class WholeBodyKinematics:
     Attributes:
         robot: The loaded robot.
         legs: Leg IK per side, in :data:`~runpattern.robot.description.SIDES` order.
+        mass: The robot's mass distribution, for the CoM of many configurations.
         arms: Arm swing per side, or empty for a robot without arms.
         nominal_rad: Angles of the joints the pattern does not drive (n_joints,) in [rad].
     """
@@ -124,6 +154,7 @@ class WholeBodyKinematics:
         self.nominal_rad = _nominal_angles(robot)
         self._sensitivity = np.eye(3)
         self.legs: tuple[LegIK, ...] = tuple(make_leg_ik(robot, side) for side in SIDES)
+        self.mass = BatchCentreOfMass(robot)
         self.arms: tuple[ArmSwing, ...] = ()
         if robot.description.arms is not None:
             self.arms = tuple(ArmSwing.from_robot(robot, s, self.nominal_rad) for s in SIDES)
@@ -135,7 +166,70 @@ class WholeBodyKinematics:
         check_limits: bool = True,
         progress: Callable[[float, float], None] | None = None,
     ) -> JointTrajectory:
-        """Joint references for a pattern.
+        """Joint references for a pattern, every sample at once.
+
+        Args:
+            pattern: The running (or walking) pattern.
+            tol_m: Whole-body CoM error at which to stop iterating, in [m].
+            check_limits: Whether to check every joint's position limits.
+            progress: Called as progress(t_s, duration_s) after each iteration, t_s
+                the time up to which every sample has converged.
+
+        Returns:
+            The references.
+
+        Raises:
+            ReachError: A limb cannot reach its target (time, limb, excess named).
+            KinematicsError: The CoM iteration does not converge, or a joint leaves
+                its limits (joint, time and value named).
+        """
+        time_s = pattern.time_s
+        n_samples = pattern.n_samples
+        com_target = pattern.com_position_in_world.copy()
+        com_target[:, 2] += self.robot.description.pendulum.height_offset_m
+        angles = np.tile(self.nominal_rad, (n_samples, 1))
+        self._swing_arms(pattern, angles)
+        feet = (pattern.left_foot_position_in_world, pattern.right_foot_position_in_world)
+        base_guess = com_target - self._neutral_com_offset()
+        leg_guess = None
+        sensitivity_guess = None
+        coarse = _coarse_samples(n_samples)
+        if coarse is not None:
+            # Every COARSE_STRIDE-th sample first; their CoM offsets and leg angles,
+            # interpolated in time, start every sample close to its solution.
+            rough = _BatchPlacement(
+                self,
+                time_s[coarse],
+                com_target[coarse],
+                (feet[0][coarse], feet[1][coarse]),
+                angles[coarse],
+            )
+            rough_base, _ = rough.iterate(base_guess[coarse], tol_m, None, None)
+            nearest = np.minimum(np.searchsorted(coarse, np.arange(n_samples)), len(coarse) - 1)
+            sensitivity_guess = rough.com_jacobian(rough_base)[nearest]
+            base_guess = com_target - _interpolate(
+                time_s, time_s[coarse], com_target[coarse] - rough_base
+            )
+            leg_guess = _interpolate(time_s, time_s[coarse], rough.angles)
+        placement = _BatchPlacement(self, time_s, com_target, feet, angles)
+        base, error = placement.iterate(base_guess, tol_m, leg_guess, progress, sensitivity_guess)
+        placement.raise_first_failure(error, tol_m)
+        trajectory = _assemble(self.robot, time_s, placement.angles, base, com_target, error)
+        if check_limits:
+            check_joint_limits(trajectory, self.robot)
+        return trajectory
+
+    def solve_per_sample(
+        self,
+        pattern: Pattern,
+        tol_m: float = COM_TOLERANCE_M,
+        check_limits: bool = True,
+        progress: Callable[[float, float], None] | None = None,
+    ) -> JointTrajectory:
+        """Joint references for a pattern, one sample after the other (the reference path).
+
+        Slower than :meth:`solve` (a Python loop over the samples); kept as its
+        reference and for the benchmark.
 
         Args:
             pattern: The running (or walking) pattern.
@@ -247,6 +341,209 @@ class WholeBodyKinematics:
         if step_sq > BROYDEN_MIN_STEP_M**2:
             residual = com_change - self._sensitivity @ step
             self._sensitivity = self._sensitivity + np.outer(residual, step) / step_sq
+
+
+class _BatchPlacement:
+    """The body-position iteration of every sample at once (see :meth:`solve`).
+
+    Attributes:
+        angles: Every sample's joint angles (N, n_joints) in [rad]: the arms' already
+            set, the legs' filled in by the iteration.
+        sensitivity: Each sample's estimate of d(CoM)/d(body) (N, 3, 3), once iterated.
+    """
+
+    def __init__(
+        self,
+        kinematics: WholeBodyKinematics,
+        time_s: FloatArray,
+        com_target: FloatArray,
+        feet_in_world: tuple[FloatArray, FloatArray],
+        angles: FloatArray,
+    ) -> None:
+        self._kinematics = kinematics
+        self._time_s = time_s
+        self._target = com_target
+        self._feet = feet_in_world
+        self.angles = angles
+        mass = kinematics.mass
+        self._leg_joints = [list(leg.chain.joint_indices) for leg in kinematics.legs]
+        leg_roots = [kinematics.robot.joint_id(leg.chain.joint_names[0]) for leg in kinematics.legs]
+        self._moving_bodies = mass.subtree(leg_roots)
+        fixed = [
+            j for j in range(2, kinematics.robot.model.njoints) if j not in self._moving_bodies
+        ]
+        # The trunk and arms do not move with the body's position: their part once.
+        self._fixed_moment = mass.mass_moment_in_body(angles, fixed, include_root=True)
+        # Each leg's shortfall at each sample's latest solve (see ReachShortfall).
+        n_legs = len(kinematics.legs)
+        self._excess_m = np.zeros((n_legs, len(time_s)))
+        self._detail_index = np.zeros((n_legs, len(time_s)), dtype=np.int64)
+        self._details: list[tuple[str, ...]] = [("",)] * n_legs
+        self.sensitivity = np.tile(np.eye(3), (len(time_s), 1, 1))
+
+    def _com(self, rows: IndexArray, base: FloatArray, first: bool) -> FloatArray:
+        """Whole-body CoM (len(rows), 3) of samples ``rows`` with the body at ``base``.
+
+        Solves both legs (into :attr:`angles`), clamped where out of reach.
+        """
+        kinematics = self._kinematics
+        angles = self.angles[rows]
+        for i, (leg, foot) in enumerate(zip(kinematics.legs, self._feet, strict=True)):
+            joints = self._leg_joints[i]
+            reference = None if first else angles[:, joints]
+            leg_angles, shortfall = leg.solve_batch_clamped(
+                self._time_s[rows], foot[rows] - base, leg.chain.sole_rotation_in_body, reference
+            )
+            angles[:, joints] = leg_angles
+            self._excess_m[i, rows] = shortfall.excess_m
+            self._detail_index[i, rows] = shortfall.detail_index
+            self._details[i] = shortfall.details
+        self.angles[rows] = angles
+        moment = self._fixed_moment[rows] + kinematics.mass.mass_moment_in_body(
+            angles, self._moving_bodies, include_root=False
+        )
+        return np.asarray(base + moment / kinematics.mass.total_mass_kg, dtype=np.float64)
+
+    def com_jacobian(self, base: FloatArray) -> FloatArray:
+        """d(CoM)/d(body), legs re-solved, by forward differences (N, 3, 3).
+
+        Leaves :attr:`angles` as solved at ``base`` itself.
+        """
+        rows = np.arange(len(base))
+        jacobian = np.empty((len(base), 3, 3))
+        for axis in range(3):
+            moved = base.copy()
+            moved[:, axis] += JACOBIAN_STEP_M
+            jacobian[:, :, axis] = self._com(rows, moved, first=False)
+        com = self._com(rows, base, first=False)
+        return (jacobian - com[:, :, None]) / JACOBIAN_STEP_M
+
+    def iterate(
+        self,
+        base_guess: FloatArray,
+        tol_m: float,
+        leg_guess_rad: FloatArray | None,
+        progress: Callable[[float, float], None] | None,
+        sensitivity_guess: FloatArray | None = None,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Quasi-Newton on every sample until each CoM error is below ``tol_m``.
+
+        Args:
+            base_guess: Starting body positions (N, 3) in [m].
+            tol_m: CoM error at which a sample stops, in [m].
+            leg_guess_rad: Joint angles (N, n_joints) in [rad] whose leg columns the
+                first leg solve stays near; None: the legs' seed.
+            progress: Called after each iteration, as in :meth:`solve`.
+            sensitivity_guess: Starting d(CoM)/d(body) per sample (N, 3, 3); None:
+                the identity. The final estimates are left in :attr:`sensitivity`.
+
+        Returns:
+            The body positions (N, 3) in [m] and the remaining CoM errors (N,) in [m]
+            (see :meth:`raise_first_failure` for samples out of reach or unconverged).
+        """
+        n_samples = len(self._time_s)
+        base = base_guess.copy()
+        error = np.full(n_samples, np.inf)
+        if sensitivity_guess is None:
+            sensitivity = np.tile(np.eye(3), (n_samples, 1, 1))
+        else:
+            sensitivity = sensitivity_guess.copy()
+        self.sensitivity = sensitivity
+        rows = np.arange(n_samples)
+        if leg_guess_rad is not None:
+            for joints in self._leg_joints:
+                self.angles[:, joints] = leg_guess_rad[:, joints]
+        com = self._com(rows, base, first=leg_guess_rad is None)
+        for _ in range(MAX_COM_ITERATIONS):
+            com_error = self._target[rows] - com
+            error[rows] = np.linalg.norm(com_error, axis=1)
+            active = error[rows] >= tol_m
+            if progress is not None:
+                _report_progress(progress, self._time_s, error < tol_m)
+            rows, com, com_error = rows[active], com[active], com_error[active]
+            if rows.size == 0:
+                break
+            step = np.asarray(
+                np.linalg.solve(sensitivity[rows], com_error[:, :, None])[:, :, 0], dtype=np.float64
+            )
+            base[rows] += step
+            new_com = self._com(rows, base[rows], first=False)
+            new_error = self._target[rows] - new_com
+            sensitivity[rows] = _broyden_update(
+                sensitivity[rows], step, new_com - com, error[rows], new_error
+            )
+            com = new_com
+        return base, error
+
+    def raise_first_failure(self, error: FloatArray, tol_m: float) -> None:
+        """Raise for the earliest sample out of reach or not converged, if any.
+
+        Args:
+            error: CoM errors (N,) in [m] from :meth:`iterate`.
+            tol_m: The tolerance given to it, in [m].
+
+        Raises:
+            ReachError: The first sample with a leg out of reach at its final body.
+            KinematicsError: The first sample not converged after MAX_COM_ITERATIONS.
+        """
+        unreachable = self._excess_m > 0.0
+        failing = np.flatnonzero(unreachable.any(axis=0) | ~(error < tol_m))
+        if failing.size == 0:
+            return
+        k = int(failing[0])
+        time_s = float(self._time_s[k])
+        for i, leg in enumerate(self._kinematics.legs):
+            if unreachable[i, k]:
+                shortfall = ReachShortfall(
+                    self._excess_m[i], self._detail_index[i], self._details[i]
+                )
+                raise shortfall.error(k, time_s, leg.chain.limb)
+        raise KinematicsError(
+            f"whole-body CoM did not converge at t = {time_s:.4f} s: error "
+            f"{error[k]:.3e} m after {MAX_COM_ITERATIONS} iterations"
+        )
+
+
+def _broyden_update(
+    sensitivity: FloatArray,
+    step: FloatArray,
+    com_change: FloatArray,
+    old_error_m: FloatArray,
+    new_error: FloatArray,
+) -> FloatArray:
+    """Per-sample Broyden update of d(CoM)/d(body), as ``_update_sensitivity`` makes it.
+
+    Back to the identity where a step did not reduce the error; no update where the
+    step is below :data:`BROYDEN_MIN_STEP_M`.
+    """
+    step_sq = np.sum(step * step, axis=1)
+    residual = com_change - np.einsum("nij,nj->ni", sensitivity, step)
+    safe_sq = np.where(step_sq > BROYDEN_MIN_STEP_M**2, step_sq, 1.0)
+    updated = sensitivity + residual[:, :, None] * step[:, None, :] / safe_sq[:, None, None]
+    updated = np.where((step_sq > BROYDEN_MIN_STEP_M**2)[:, None, None], updated, sensitivity)
+    helped = np.linalg.norm(new_error, axis=1) < old_error_m
+    return np.where(helped[:, None, None], updated, np.eye(3))
+
+
+def _coarse_samples(n_samples: int) -> IndexArray | None:
+    """Every COARSE_STRIDE-th sample and the last, or None for a short pattern."""
+    if n_samples < 4 * COARSE_STRIDE:
+        return None
+    return np.unique(np.append(np.arange(0, n_samples, COARSE_STRIDE), n_samples - 1))
+
+
+def _interpolate(time_s: FloatArray, known_time_s: FloatArray, known: FloatArray) -> FloatArray:
+    """Columns of ``known`` (M, k), given at ``known_time_s``, linearly at ``time_s`` (N, k)."""
+    return np.column_stack([np.interp(time_s, known_time_s, column) for column in known.T])
+
+
+def _report_progress(
+    progress: Callable[[float, float], None], time_s: FloatArray, converged: BoolArray
+) -> None:
+    """progress(t, duration) with t the time up to which every sample has converged."""
+    pending = np.flatnonzero(~converged)
+    done_until = time_s[pending[0]] if pending.size else time_s[-1]
+    progress(float(done_until), float(time_s[-1]))
 
 
 def solve_whole_body(
