@@ -61,6 +61,7 @@ format: $(STAMP)  ## Apply ruff's formatter and autofixes
 
 bench: $(STAMP)  ## Benchmarks (ratios measured in one run)
 	$(BIN)/python benchmarks/bench_pattern.py
+	$(BIN)/python benchmarks/bench_ik.py
 	$(BIN)/python benchmarks/bench_sim.py
 
 clean:  ## Remove the virtual environment and caches
