@@ -185,7 +185,7 @@ class WholeBodyKinematics:
         """
         time_s = pattern.time_s
         n_samples = pattern.n_samples
-        com_target = pattern.com_position_in_world.copy()
+        com_target = pattern.mass_position_in_world.copy()
         com_target[:, 2] += self.robot.description.pendulum.height_offset_m
         angles = np.tile(self.nominal_rad, (n_samples, 1))
         self._swing_arms(pattern, angles)
