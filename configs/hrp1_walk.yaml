@@ -21,7 +21,7 @@ pattern:
   sample_rate: 1000        # [Hz]
 sim:
   # stabilised: eq. 23 plus the walking stabiliser (runpattern/sim/controllers/
-  # walk_stabiliser.py): stance-ankle damping, CoP kept walk_cop_margin inside the
+  # walking/): stance-ankle damping, CoP kept walk_cop_margin inside the
   # sole, trunk attitude feedback on the stance hips. paper_pd (eq. 23 alone) also
   # walks with the gains below, but its measured ZMP rides the toe/heel edge in a
   # third of the single-support samples.
@@ -30,7 +30,7 @@ sim:
   friction: 1.0
   solver_iterations: 50
   rotor_inertia: true
-  # Walking needs stiff joints: with the notes' running gains (kp 1e4, ankles 2e3)
+  # Walking needs stiff joints: with the built-in running gains (kp 1e4, ankles 2e3)
   # the stance ankle yields 0.03-0.07 rad under the 1150 N single-support load, the
   # measured ZMP runs onto the sole's edge, the foot rolls and spins (yaw) and the
   # robot falls at 4.2 s. kv is bounded by the joint's own inertia (rotor included):
