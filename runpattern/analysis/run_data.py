@@ -25,11 +25,13 @@ from ..side import SIDES, Side
 __all__ = [
     "CENTER",
     "GAITS",
+    "GEAR_TORQUE_PREFIX",
     "JOINT_COLUMN_PREFIXES",
     "JOINT_SIDES",
     "PHASE_LABELS",
     "REQUIRED_LOG_COLUMNS",
     "REQUIRED_SUMMARY_KEYS",
+    "STOP_TORQUE_PREFIX",
     "JointInfo",
     "RunData",
 ]
@@ -53,6 +55,13 @@ REQUIRED_LOG_COLUMNS = ("t", "base_vx", "base_vx_ref", "phase")
 
 JOINT_COLUMN_PREFIXES = ("q_", "dq_", "tau_", "power_")
 """Per-joint log columns: angle [rad], speed [rad/s], torque [N·m], power [W]."""
+
+GEAR_TORQUE_PREFIX = "tau_gear_"
+"""Optional per-joint log column: the gearbox-side torque τ − N²·I_r·q̈ in [N·m]
+(the motor-side torque minus what accelerates the reflected rotor inertia)."""
+
+STOP_TORQUE_PREFIX = "tau_stop_"
+"""Optional per-joint log column: the torque the joint's limit stop exerts in [N·m]."""
 
 REQUIRED_SUMMARY_KEYS = (
     "gait",
@@ -179,6 +188,10 @@ class RunData:
             if joint.role == role and joint.side == side:
                 return joint
         return None
+
+    def has_column(self, prefix: str, joint: JointInfo) -> bool:
+        """Whether the log has this per-joint column (the optional ones may be absent)."""
+        return f"{prefix}{joint.name}" in self.log.columns
 
     def column(self, prefix: str, joint: JointInfo) -> FloatArray:
         """One per-joint log column, e.g. ``column("tau_", knee)``, as floats."""

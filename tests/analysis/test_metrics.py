@@ -5,7 +5,19 @@ import math
 import numpy as np
 import pytest
 
-from runpattern.analysis import METRIC_QUANTITIES, joint_metrics, metrics_frame, steady_state_window
+from runpattern.analysis import (
+    GEAR_QUANTITIES,
+    METRIC_QUANTITIES,
+    OPTIONAL_QUANTITIES,
+    STOP_QUANTITIES,
+    STOP_TORQUE_THRESHOLD_NM,
+    halves_agreement,
+    joint_metrics,
+    metrics_frame,
+    quantity_floor,
+    steady_state_window,
+    stop_contacts,
+)
 from runpattern.errors import ReportError
 
 AMPLITUDE_RAD = 0.5
@@ -103,3 +115,87 @@ def test_window_of_another_run_is_refused(make_run):
     window = steady_state_window(long_run, override_s=(2.0, 2.5))
     with pytest.raises(ReportError, match="fewer than 2"):
         joint_metrics(short_run, window)
+
+
+def _with_columns(run, columns):
+    """The run with extra log columns (name → values)."""
+    log = run.log.copy()
+    for name, values in columns.items():
+        log[name] = values
+    return type(run).from_frames(log, dict(run.summary), name=run.name)
+
+
+def test_old_logs_have_no_gear_or_stop_metrics(make_run):
+    run = make_run()
+    m = joint_metrics(run, steady_state_window(run, override_s=(0.0, 2.0)))[0]
+    for quantity in OPTIONAL_QUANTITIES:
+        assert not m.has(quantity) and math.isnan(m.value(quantity))
+
+
+def test_gear_and_stop_torque_peak_and_rms(make_run):
+    run = make_run(dt_s=DT_S)
+    time_s = run.time_s
+    gear_amplitude_Nm = 250.0
+    stop_Nm = 40.0
+    knee = run.joint("knee", "left")
+    assert knee is not None
+    run = _with_columns(
+        run,
+        {
+            f"tau_gear_{knee.name}": gear_amplitude_Nm * np.cos(2 * np.pi * FREQUENCY_HZ * time_s),
+            # on the stop for the first quarter of every second: 40 N·m
+            f"tau_stop_{knee.name}": np.where(np.mod(time_s, 1.0) < 0.25, -stop_Nm, 0.0),
+        },
+    )
+    by_joint = {m.joint: m for m in joint_metrics(run, steady_state_window(run, (0.0, 2.0)))}
+    m = by_joint[knee.name]
+    assert m.peak_abs_gear_torque_Nm == pytest.approx(gear_amplitude_Nm, rel=1e-12)
+    assert m.rms_gear_torque_Nm == pytest.approx(gear_amplitude_Nm / math.sqrt(2), rel=1e-9)
+    assert m.peak_abs_stop_torque_Nm == pytest.approx(stop_Nm, rel=1e-12)
+    # a quarter of the time at 40 N·m: rms = 40·√(1/4) = 20 N·m, exact on the grid
+    assert m.rms_stop_torque_Nm == pytest.approx(stop_Nm / 2, rel=1e-9)
+    other = by_joint[run.joints[0].name]
+    assert not other.has(GEAR_QUANTITIES[0]) and not other.has(STOP_QUANTITIES[0])
+
+    contacts = stop_contacts(run, steady_state_window(run, (0.0, 2.0)))
+    assert [contact.joint for contact in contacts] == [knee.name]
+    contact = contacts[0]
+    assert contact.duration_s == pytest.approx(0.5, abs=1e-9)  # 2 × 0.25 s
+    assert contact.fraction == pytest.approx(0.25, abs=1e-9)
+    assert contact.peak_abs_torque_Nm == stop_Nm
+
+
+def test_a_stop_torque_at_the_threshold_is_no_contact(make_run):
+    run = make_run()
+    joint = run.joints[0]
+    run = _with_columns(
+        run, {f"tau_stop_{joint.name}": np.full(len(run.log), STOP_TORQUE_THRESHOLD_NM)}
+    )
+    assert stop_contacts(run, steady_state_window(run, (0.0, 2.0))) == ()
+
+
+def test_halves_of_a_periodic_run_agree_and_of_a_growing_one_do_not(make_run):
+    run = make_run()
+    window = steady_state_window(run, (0.5, 2.5))
+    agreement = halves_agreement(run, window)
+    assert agreement.worst_relative_difference == pytest.approx(0.0, abs=1e-9)
+    assert agreement.within_tolerance
+
+    def growing(time_s):
+        amplitude = np.where(time_s < 1.5, 1.0, 1.2)  # 20 % more in the second half
+        return amplitude * np.cos(2 * np.pi * time_s), 100.0 * amplitude * np.sin(
+            2 * np.pi * time_s
+        )
+
+    grown = make_run(signals=growing)
+    agreement = halves_agreement(grown, steady_state_window(grown, (0.5, 2.5)))
+    # peaks 1 vs 1.2 (speed, torque): |1.2 − 1| / 1.2; power 1 vs 1.44: 0.44 / 1.44
+    assert agreement.worst_relative_difference == pytest.approx(0.44 / 1.44, rel=1e-6)
+    assert agreement.quantity == "peak_abs_power_W" and not agreement.within_tolerance
+
+
+def test_floors_per_quantity():
+    assert quantity_floor("peak_abs_speed_rad_s", 100.0) == 0.1  # [rad/s]
+    assert quantity_floor("rms_gear_torque_Nm", 100.0) == 1.0  # [N·m]
+    assert quantity_floor("mean_abs_power_W", 100.0) == 1.0  # [W]
+    assert quantity_floor("peak_power_per_kg_W_kg", 100.0) == pytest.approx(0.01)  # [W/kg]
