@@ -227,6 +227,9 @@ def report(
         Path | None, typer.Option(help="reference requirements.csv to compare against")
     ] = None,
     rtol: Annotated[float, typer.Option(help="relative tolerance of --check")] = 0.05,
+    strict: Annotated[
+        bool, typer.Option(help="--check fails on rows the reference lacks (else: listed as new)")
+    ] = False,
     allow_fallen: Annotated[
         bool, typer.Option(help="report a fallen run, labelled as such")
     ] = False,
@@ -250,6 +253,7 @@ def report(
             limits=actuator_limits(run, actuators),
             reference=read_reference(check) if check is not None else None,
             rtol=rtol,
+            strict=strict,
         )
     except RunpatternError as error:
         raise _fail(error) from None
@@ -258,7 +262,7 @@ def report(
         if not built.regression.ok:
             typer.echo(built.regression.describe(), err=True)
             raise typer.Exit(EXIT_FAILED)
-        typer.echo(f"check: every requirement within rtol = {rtol} of {check}")
+        typer.echo(f"check against {check}: {built.regression.describe()}")
 
 
 @app.command()

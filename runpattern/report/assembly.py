@@ -67,6 +67,7 @@ def build_report(
     limits: Mapping[str, tuple[float, float]] | None = None,
     reference: pd.DataFrame | None = None,
     rtol: float = 0.05,
+    strict: bool = False,
 ) -> BuiltReport:
     """The actuator requirements of ``run`` against ``baseline``, and every report file.
 
@@ -81,6 +82,7 @@ def build_report(
             torque-speed figure; None or empty: none drawn.
         reference: A stored requirements table to check the new one against, or None.
         rtol: Relative tolerance of that check.
+        strict: Make rows the reference lacks fail that check (else they are listed as new).
 
     Raises:
         ReportError: The runs are incompatible, refused (a fall) or too short.
@@ -102,7 +104,11 @@ def build_report(
         "joint_power.png": png_bytes(joint_figure(run, "power", plot_range)),
         "torque_speed.png": png_bytes(torque_speed_figure(run, limits or {}, window_run)),
     }
-    regression = compare_to_reference(table, reference, rtol) if reference is not None else None
+    regression = (
+        compare_to_reference(table, reference, rtol, strict=strict)
+        if reference is not None
+        else None
+    )
     return BuiltReport(table, files, regression)
 
 

@@ -3,7 +3,11 @@
 The header says where every number comes from (robot, mass, spec, controller
 mode, achieved speed, statistics window, step size), because impacts drive the
 peaks and the peaks depend on the controller and on dt. A run or baseline that
-fell is labelled at the top.
+fell is labelled at the top, and so is a statistics window that is not
+periodic. The report states the steady-window criterion and the window found
+(with the two-halves check), the gearbox and joint-stop torques when the log
+has them, and every joint that touched its stop in the window. A ratio against
+a baseline below its floor prints as an em dash.
 """
 
 from __future__ import annotations
@@ -14,18 +18,35 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from ..analysis.contact import CONTACT_FORCE_THRESHOLD_N, MIN_AIR_TIME_S
+from ..analysis.floors import POWER_FLOOR_W, SPEED_FLOOR_RAD_S, TORQUE_FLOOR_NM
 from ..analysis.metrics import (
+    HALVES_TOLERANCE,
     MEAN_POWER,
     METRIC_QUANTITIES,
+    OPTIONAL_QUANTITIES,
+    PEAK_GEAR_TORQUE,
     PEAK_POWER,
     PEAK_SPEED,
+    PEAK_STOP_TORQUE,
     PEAK_TORQUE,
     POWER_PER_KG,
     QUANTITY_UNITS,
+    RMS_GEAR_TORQUE,
+    RMS_STOP_TORQUE,
     RMS_TORQUE,
+    halves_agreement,
+)
+from ..analysis.periodicity import (
+    FLIGHT_TIME_TOLERANCE,
+    PEAK_TOLERANCE,
+    SPEED_TOLERANCE,
+    STEADY_ROLES,
 )
 from ..analysis.run_data import RunData
-from ..analysis.window import StatsWindow
+from ..analysis.stops import STOP_TORQUE_THRESHOLD_NM, logs_stop_torque, stop_contacts
+from ..analysis.window import MIN_STEADY_STRIDES, SOURCE_FALLBACK, SOURCE_OVERRIDE, StatsWindow
+from ..errors import ReportError
 from .paper import (
     HUMAN_MASS_KG,
     PAPER_ROLE_NAMES,
@@ -38,10 +59,23 @@ from .paper import (
 )
 from .requirements import FALLEN_COLUMN, MAX_SIDE, role_label
 
-__all__ = ["FALLEN_LABEL", "QUANTITY_TITLES", "format_number", "report_markdown"]
+__all__ = [
+    "BELOW_FLOOR",
+    "FALLEN_LABEL",
+    "NOT_PERIODIC_LABEL",
+    "QUANTITY_TITLES",
+    "format_number",
+    "report_markdown",
+]
 
 FALLEN_LABEL = "FROM A FALLEN RUN"
 """The label a report from a run or baseline that fell carries at its top."""
+
+NOT_PERIODIC_LABEL = "STATISTICS WINDOW NOT PERIODIC"
+"""The label a report carries at its top when a window fell back to the target speed."""
+
+BELOW_FLOOR = "—"
+"""What a ratio against a baseline below its floor prints as."""
 
 QUANTITY_TITLES = {
     PEAK_SPEED: "speed, peak of abs.",
@@ -50,6 +84,10 @@ QUANTITY_TITLES = {
     MEAN_POWER: "power, average of abs.",
     RMS_TORQUE: "torque, RMS",
     POWER_PER_KG: "power per kg, peak of abs.",
+    PEAK_GEAR_TORQUE: "gearbox torque, peak of abs.",
+    RMS_GEAR_TORQUE: "gearbox torque, RMS",
+    PEAK_STOP_TORQUE: "stop torque, peak of abs.",
+    RMS_STOP_TORQUE: "stop torque, RMS",
 }
 """Row titles of the metrics, as the paper words them."""
 
@@ -57,6 +95,12 @@ _THREE_DIGITS_BELOW = 100.0
 _RATIO_TWO_DIGITS_BELOW = 10.0
 _MS_PER_S = 1e3
 _MISSING = "–"
+_PERCENT = 100.0
+_RATIO_LEGEND = (
+    "Parenthesized: ratio to the walking baseline; "
+    f"{BELOW_FLOOR} where the baseline is below its floor (speed {SPEED_FLOOR_RAD_S:g} rad/s, "
+    f"torque {TORQUE_FLOOR_NM:g} N·m, power {POWER_FLOOR_W:g} W): no meaningful ratio."
+)
 
 
 def format_number(value: float, *, ratio: bool = False) -> str:
@@ -93,8 +137,11 @@ def report_markdown(
     """
     title = f"# Actuator requirements of {run.summary['robot']} running"
     parts = [title, *_fallen_notice(table, run, baseline)]
+    parts += _not_periodic_notice(((run, window_run), (baseline, window_base)))
     parts += [_header(run, baseline, window_run, window_base)]
+    parts += [_window_section(run, baseline, window_run, window_base)]
     parts += [_table2(table), _table3(table), _table4(table, run), _all_joints(table)]
+    parts += [_gear_and_stop(table), _stops_section(run, window_run)]
     return "\n\n".join(parts) + "\n"
 
 
@@ -108,6 +155,127 @@ def _fallen_notice(table: pd.DataFrame, run: RunData, baseline: RunData) -> list
         f"> **⚠ {FALLEN_LABEL}** — {details}. These numbers are not a steady-state "
         "requirement: a fall and its recovery attempts drive the peaks."
     ]
+
+
+def _not_periodic_notice(runs: Sequence[tuple[RunData, StatsWindow]]) -> list[str]:
+    """The prominent label when a window fell back to the target speed, else nothing."""
+    fallen_back = [(data, window) for data, window in runs if window.source == SOURCE_FALLBACK]
+    if not fallen_back:
+        return []
+    details = "; ".join(f"the {data.name}: {window.note}" for data, window in fallen_back)
+    return [
+        f"> **⚠ {NOT_PERIODIC_LABEL}** — {details}. The window starts at the target "
+        "speed instead; its numbers include a transient."
+    ]
+
+
+def _window_section(
+    run: RunData, baseline: RunData, window_run: StatsWindow, window_base: StatsWindow
+) -> str:
+    """The steady-window criterion, the windows found and the two-halves check."""
+    roles = ", ".join(role_label(role) for role in STEADY_ROLES)
+    criterion = (
+        "The window starts at the first stride, at or after the target speed, from which "
+        "every later stride-to-stride change stays within tolerance, over at least "
+        f"{MIN_STEADY_STRIDES} strides: stride speed {SPEED_TOLERANCE:.0%}, flight time per "
+        f"stride {FLIGHT_TIME_TOLERANCE:.0%} (no foot above {CONTACT_FORCE_THRESHOLD_N:g} N), "
+        f"and the per-stride peaks of |torque| and |speed| of {roles} {PEAK_TOLERANCE:.0%} "
+        f"(relative to the larger of the two strides, or to {TORQUE_FLOOR_NM:g} N·m and "
+        f"{SPEED_FLOOR_RAD_S:g} rad/s if larger). A stride is two steps; a step begins at a "
+        f"touchdown, a foot's first contact force above {CONTACT_FORCE_THRESHOLD_N:g} N after "
+        f"at least {MIN_AIR_TIME_S * _MS_PER_S:g} ms in the air (planned single-support onsets "
+        "when the log has no contact forces). The window ends where the last stride before "
+        "the end of the motion (log end, fall or planned stop) begins. Check: the peaks of "
+        f"{roles} over the window's two halves agree within {HALVES_TOLERANCE:.0%}."
+    )
+    rows = [
+        ("window", window_run.describe(), window_base.describe()),
+        (
+            "strides in the window / transient strides excluded",
+            _strides(window_run),
+            _strides(window_base),
+        ),
+        ("steps from", window_run.steps_from or _MISSING, window_base.steps_from or _MISSING),
+        ("how it was found", _how(window_run), _how(window_base)),
+        ("peaks over the two halves", _halves(run, window_run), _halves(baseline, window_base)),
+    ]
+    table = _markdown_table(["", "run", "walking baseline"], rows)
+    return "## Statistics window\n\n" + criterion + "\n\n" + table
+
+
+def _strides(window: StatsWindow) -> str:
+    """``6 / 14``, or a dash for a given window."""
+    if window.source == SOURCE_OVERRIDE:
+        return _MISSING
+    return f"{window.strides} / {window.transient_strides}"
+
+
+def _how(window: StatsWindow) -> str:
+    """The window's note, or that it was given."""
+    return "given on the command line" if window.source == SOURCE_OVERRIDE else window.note
+
+
+def _halves(data: RunData, window: StatsWindow) -> str:
+    """The two-halves check in words."""
+    try:
+        agreement = halves_agreement(data, window)
+    except ReportError as error:
+        return f"not checked: {error}"
+    verdict = "within" if agreement.within_tolerance else "BEYOND"
+    unit = QUANTITY_UNITS[agreement.quantity]
+    return (
+        f"largest difference {agreement.worst_relative_difference:.1%} ({verdict} "
+        f"{HALVES_TOLERANCE:.0%}): {agreement.joint} {QUANTITY_TITLES[agreement.quantity]} "
+        f"{format_number(agreement.first_half)} / {format_number(agreement.second_half)} {unit}"
+    )
+
+
+def _gear_and_stop(table: pd.DataFrame) -> str:
+    """Gearbox-side and joint-stop torque per role (max over sides), when the log has them."""
+    heading = "## Gearbox and joint-stop torque (max over sides)"
+    maxima = table[table["side"] == MAX_SIDE]
+    quantities = [q for q in OPTIONAL_QUANTITIES if q in set(maxima["quantity"])]
+    if not quantities:
+        return (
+            heading + "\n\nThe run's log records neither gearbox-side torque (`tau_gear_*`) "
+            "nor joint-stop torque (`tau_stop_*`): a log from before they were logged."
+        )
+    rows = []
+    for label in dict.fromkeys(maxima["role"]):
+        cells = [_value_cell(maxima, label, quantity, "value") for quantity in quantities]
+        rows.append((label, *cells))
+    columns = ["role", *(_title(quantity) for quantity in quantities)]
+    legend = (
+        "Gearbox torque: the motor-side torque minus the torque that accelerates the "
+        "reflected rotor inertia (what the gearbox carries). Stop torque: what the joint's "
+        "limit stop carries instead of the drive. " + _RATIO_LEGEND
+    )
+    return heading + "\n\n" + legend + "\n\n" + _markdown_table(columns, rows)
+
+
+def _stops_section(run: RunData, window: StatsWindow) -> str:
+    """Every joint that touched its stop in the window: how long and how hard."""
+    heading = "## Joint stops in the window"
+    if not logs_stop_torque(run):
+        return heading + "\n\nNot known: the run's log has no stop torque (`tau_stop_*`)."
+    threshold = f"|stop torque| > {STOP_TORQUE_THRESHOLD_NM:g} N·m"
+    contacts = stop_contacts(run, window)
+    if not contacts:
+        return heading + f"\n\nNo joint touched its stop ({threshold}) in the window."
+    rows = [
+        (
+            contact.joint,
+            role_label(contact.role),
+            contact.side,
+            f"{contact.duration_s:.3f}",
+            f"{contact.fraction * _PERCENT:.1f}",
+            format_number(contact.peak_abs_torque_Nm),
+        )
+        for contact in contacts
+    ]
+    columns = ["joint", "role", "side", "on the stop [s]", "of the window [%]", "peak [N·m]"]
+    text = f"⚠ {len(contacts)} joint(s) touched their stop ({threshold}) in the window:"
+    return heading + "\n\n" + text + "\n\n" + _markdown_table(columns, rows)
 
 
 def _header(
@@ -168,7 +336,7 @@ def _table2(table: pd.DataFrame) -> str:
     ]
     heading = (
         f"## Table 2 — running (paper: {TABLE2_RUNNING.subject} at "
-        f"{TABLE2_RUNNING.speed_m_s} m/s)\n\nParenthesized: ratio to the walking baseline."
+        f"{TABLE2_RUNNING.speed_m_s} m/s)\n\n{_RATIO_LEGEND}"
     )
     return heading + "\n\n" + _markdown_table(_paper_columns(), rows)
 
@@ -209,7 +377,7 @@ def _all_joints(table: pd.DataFrame) -> str:
         cells = [_value_cell(maxima, label, quantity, "value") for quantity in METRIC_QUANTITIES]
         rows.append((label, *cells))
     columns = ["role", *(_title(quantity) for quantity in METRIC_QUANTITIES)]
-    heading = "## All joints (max over sides)\n\nParenthesized: ratio to the walking baseline."
+    heading = f"## All joints (max over sides)\n\n{_RATIO_LEGEND}"
     return heading + "\n\n" + _markdown_table(columns, rows)
 
 
@@ -246,6 +414,8 @@ def _value_cell(
     ratio = float(row["ratio"].iloc[0])
     if with_ratio and math.isfinite(ratio):
         text += f" ({format_number(ratio, ratio=True)})"
+    elif with_ratio and math.isfinite(float(row["baseline"].iloc[0])):
+        text += f" ({BELOW_FLOOR})"  # a baseline below its floor: no meaningful ratio
     return text
 
 
@@ -275,7 +445,11 @@ def _title(quantity: str) -> str:
 
 
 def _markdown_table(columns: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    """A GitHub-flavoured markdown table."""
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    """A GitHub-flavoured markdown table; a ``|`` inside a cell is escaped."""
+
+    def line(cells: Sequence[str]) -> str:
+        return "| " + " | ".join(cell.replace("|", "\\|") for cell in cells) + " |"
+
+    lines = [line(columns), "|" + "---|" * len(columns)]
+    lines += [line(row) for row in rows]
     return "\n".join(lines)

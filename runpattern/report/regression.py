@@ -1,9 +1,11 @@
 """Regression check of a requirements table against a stored reference table.
 
 Rows are matched by (joint, side, quantity). A row whose ``value`` moved by
-more than ``rtol`` relative to the reference, or a row present on one side
-only, is reported; the command layer exits with status 1 when the check is not
-ok.
+more than ``rtol`` relative to the reference, or a reference row the new table
+lacks, fails the check. A row only the new table has (a new quantity, such as
+the gearbox torque of a log that now records it) is reported as new and fails
+the check only when it is strict. The command layer exits with status 1 when
+the check is not ok.
 """
 
 from __future__ import annotations
@@ -58,35 +60,41 @@ class RegressionResult:
         rtol: The relative tolerance used (dimensionless).
         moved: Rows whose value moved by more than ``rtol``, in the current table's order.
         missing_in_current: Reference rows absent from the current table.
-        missing_in_reference: Current rows absent from the reference.
+        missing_in_reference: Current rows absent from the reference (new rows).
+        strict: Whether new rows fail the check.
     """
 
     rtol: float
     moved: tuple[MovedValue, ...]
     missing_in_current: tuple[RowKey, ...]
     missing_in_reference: tuple[RowKey, ...]
+    strict: bool = False
 
     @property
     def ok(self) -> bool:
-        """True when nothing moved and no row is missing on either side."""
-        return not (self.moved or self.missing_in_current or self.missing_in_reference)
+        """True when nothing moved, no reference row is missing and, if strict, no row is new."""
+        new_fails = self.strict and bool(self.missing_in_reference)
+        return not (self.moved or self.missing_in_current or new_fails)
 
     def describe(self) -> str:
-        """Human-readable lines, one per finding, or a single ``ok`` line."""
+        """Human-readable lines: an ``ok`` line or one line per failure, then the new rows."""
+        new = "missing in reference" if self.strict else "new (not in the reference)"
+        new_lines = [f"{new}: {'/'.join(key)}" for key in self.missing_in_reference]
         if self.ok:
-            return f"ok: every value within rtol = {self.rtol:g} of the reference"
+            return "\n".join(
+                [f"ok: every value within rtol = {self.rtol:g} of the reference", *new_lines]
+            )
         lines = [
             f"moved: {'/'.join(m.key)} {m.reference:.6g} -> {m.current:.6g} "
             f"({m.relative_change:+.2%})"
             for m in self.moved
         ]
         lines += [f"missing in current: {'/'.join(key)}" for key in self.missing_in_current]
-        lines += [f"missing in reference: {'/'.join(key)}" for key in self.missing_in_reference]
-        return "\n".join(lines)
+        return "\n".join(lines + new_lines)
 
 
 def compare_to_reference(
-    current: pd.DataFrame, reference: pd.DataFrame, rtol: float
+    current: pd.DataFrame, reference: pd.DataFrame, rtol: float, *, strict: bool = False
 ) -> RegressionResult:
     """Compare a requirements table with a reference, row by row.
 
@@ -95,6 +103,7 @@ def compare_to_reference(
         reference: The stored reference table (e.g. a previous ``requirements.csv``).
         rtol: Relative tolerance, dimensionless, >= 0: a value moved when
             |current − reference| > rtol·|reference|. Two NaNs are equal.
+        strict: Fail on rows the reference lacks, instead of listing them as new.
 
     Returns:
         The moved and missing rows.
@@ -117,6 +126,7 @@ def compare_to_reference(
         moved=moved,
         missing_in_current=tuple(key for key in before if key not in now),
         missing_in_reference=tuple(key for key in now if key not in before),
+        strict=strict,
     )
 
 

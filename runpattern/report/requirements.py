@@ -6,6 +6,14 @@ as the paper's Table 2 reports one number per joint kind). ``ratio`` is the
 running value over the walking baseline, the paper's parenthesized numbers of
 Table 2; ``paper`` and ``paper_ratio`` hold Table 2 (and Table 4 for the power
 per kilogram) on the ``max`` rows of the crotch, knee and ankle pitch.
+
+The quantities are :data:`~runpattern.analysis.METRIC_QUANTITIES`, then, for
+the joints whose log has the columns, the gearbox-torque and stop-torque ones
+(:data:`~runpattern.analysis.OPTIONAL_QUANTITIES`). A ratio against a baseline
+below its quantity's floor (:func:`~runpattern.analysis.quantity_floor`: speed
+0.1 rad/s, torque 1 N·m, power 1 W, power per kg 1 W over the baseline's mass)
+means nothing: its ``ratio`` is left empty (NaN) while ``value`` and
+``baseline`` keep both raw numbers.
 """
 
 from __future__ import annotations
@@ -18,10 +26,12 @@ import pandas as pd
 
 from ..analysis.metrics import (
     METRIC_QUANTITIES,
+    OPTIONAL_QUANTITIES,
     POWER_PER_KG,
     QUANTITY_UNITS,
     JointMetrics,
     joint_metrics,
+    quantity_floor,
 )
 from ..analysis.run_data import JOINT_SIDES, RunData
 from ..analysis.window import StatsWindow
@@ -34,6 +44,7 @@ __all__ = [
     "REQUIREMENT_COLUMNS",
     "ROLE_LABELS",
     "check_inputs",
+    "ratio",
     "requirements_table",
     "role_label",
     "role_order",
@@ -123,8 +134,9 @@ def requirements_table(
     Returns:
         The table with :data:`REQUIREMENT_COLUMNS`, rows ordered by role
         (:func:`role_order`), side (left, right, center, max) and quantity
-        (:data:`~runpattern.analysis.METRIC_QUANTITIES`). ``attrs`` holds
-        ``run_fell`` and ``baseline_fell``.
+        (:data:`~runpattern.analysis.METRIC_QUANTITIES`, then the optional
+        quantities the run's log has). ``attrs`` holds ``run_fell`` and
+        ``baseline_fell``.
 
     Raises:
         ReportError: As :func:`check_inputs`.
@@ -137,10 +149,11 @@ def requirements_table(
     for role in role_order([role for role, _ in ours]):
         sides = [side for side in JOINT_SIDES if (role, side) in ours]
         for side in sides:
-            rows += _rows(ours[role, side].joint, role, side, [ours[role, side]], base, fallen)
+            member = ours[role, side]
+            rows += _rows(member.joint, role, side, [member], base, fallen, baseline.robot_mass_kg)
         members = [ours[role, side] for side in sides]
         names = "|".join(item.joint for item in members)
-        rows += _rows(names, role, MAX_SIDE, members, base, fallen)
+        rows += _rows(names, role, MAX_SIDE, members, base, fallen, baseline.robot_mass_kg)
     for row in rows:
         row["mode"] = _mode(run)
         row["baseline_mode"] = _mode(baseline)
@@ -166,16 +179,23 @@ def _rows(
     members: list[JointMetrics],
     base: dict[tuple[str, str], JointMetrics],
     fallen: bool,
+    baseline_mass_kg: float,
 ) -> list[dict[str, object]]:
-    """The rows of one (role, side) or (role, max): one per quantity."""
+    """The rows of one (role, side) or (role, max): one per quantity its members have."""
     if side == MAX_SIDE:
         base_members = [item for (r, _), item in base.items() if r == role]
     else:
         base_members = [base[role, side]] if (role, side) in base else []
     rows = []
-    for quantity in METRIC_QUANTITIES:
-        value = max(item.value(quantity) for item in members)
-        baseline = max((item.value(quantity) for item in base_members), default=math.nan)
+    for quantity in (*METRIC_QUANTITIES, *OPTIONAL_QUANTITIES):
+        measured = [item.value(quantity) for item in members if item.has(quantity)]
+        if not measured:
+            continue
+        value = max(measured)
+        baseline = max(
+            (item.value(quantity) for item in base_members if item.has(quantity)),
+            default=math.nan,
+        )
         paper, paper_ratio = _paper(role, side, quantity)
         rows.append(
             {
@@ -186,7 +206,7 @@ def _rows(
                 "unit": QUANTITY_UNITS[quantity],
                 "value": value,
                 "baseline": baseline,
-                "ratio": _ratio(value, baseline),
+                "ratio": ratio(value, baseline, quantity_floor(quantity, baseline_mass_kg)),
                 "paper": paper,
                 "paper_ratio": paper_ratio,
                 FALLEN_COLUMN: fallen,
@@ -195,9 +215,15 @@ def _rows(
     return rows
 
 
-def _ratio(value: float, baseline: float) -> float:
-    """The ratio value / baseline, NaN when the baseline is missing or zero."""
-    if not np.isfinite(baseline) or baseline == 0.0:
+def ratio(value: float, baseline: float, floor: float) -> float:
+    """The ratio value / baseline; NaN when the baseline is missing or below the floor.
+
+    Args:
+        value: The run's number.
+        baseline: The baseline's number, same unit; NaN when there is none.
+        floor: The quantity's negligible magnitude, same unit (> 0).
+    """
+    if not np.isfinite(baseline) or abs(baseline) < floor:
         return math.nan
     return value / baseline
 

@@ -51,12 +51,34 @@ def test_a_change_within_rtol_is_ok(table):
     assert compare_to_reference(current, table, RTOL).ok
 
 
-def test_missing_rows_on_either_side(table):
+def test_a_row_the_new_table_lacks_fails(table):
     dropped = table.drop(index=[0])
     key = tuple(table.loc[0, ["joint", "side", "quantity"]])
-    assert compare_to_reference(dropped, table, RTOL).missing_in_current == (key,)
-    result = compare_to_reference(table, dropped, RTOL)
-    assert result.missing_in_reference == (key,) and not result.ok
+    result = compare_to_reference(dropped, table, RTOL)
+    assert result.missing_in_current == (key,) and not result.ok
+    assert f"missing in current: {'/'.join(key)}" in result.describe()
+
+
+def test_a_new_row_is_listed_as_new_unless_strict(table):
+    dropped = table.drop(index=[0])
+    key = tuple(table.loc[0, ["joint", "side", "quantity"]])
+    lenient = compare_to_reference(table, dropped, RTOL)
+    assert lenient.ok and lenient.missing_in_reference == (key,)
+    assert lenient.describe().splitlines() == [
+        f"ok: every value within rtol = {RTOL:g} of the reference",
+        f"new (not in the reference): {'/'.join(key)}",
+    ]
+    strict = compare_to_reference(table, dropped, RTOL, strict=True)
+    assert not strict.ok
+    assert strict.describe() == f"missing in reference: {'/'.join(key)}"
+
+
+def test_a_new_row_does_not_hide_a_moved_one(table):
+    current = table.copy()
+    current.loc[1, "value"] *= 1.5
+    result = compare_to_reference(current, table.drop(index=[0]), RTOL)
+    assert not result.ok and len(result.moved) == 1
+    assert result.describe().splitlines()[-1].startswith("new (not in the reference): ")
 
 
 def test_nan_equals_nan_only():
