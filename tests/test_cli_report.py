@@ -97,3 +97,31 @@ def test_missing_run_directory(tmp_path: Path, dirs: tuple[Path, Path]) -> None:
     _, walk = dirs
     result = _report(tmp_path / "nope", walk, tmp_path / "o")
     assert result.exit_code == 2 and "nope" in result.stderr
+
+
+def test_new_quantities_are_new_rows_unless_strict(
+    tmp_path: Path, dirs: tuple[Path, Path], make_run: Callable[..., RunData]
+) -> None:
+    run_dir, walk = dirs
+    assert _report(run_dir, walk, tmp_path / "ref").exit_code == 0  # an old-format log
+    reference = tmp_path / "ref" / "requirements.csv"
+    old = make_run(gait="run", scale=3.0)
+    log = old.log.copy()
+    for joint in old.joints:
+        log[f"tau_gear_{joint.name}"] = log[f"tau_{joint.name}"]
+    new = RunData.from_frames(log, dict(old.summary))
+    new_dir = _write(new, tmp_path / "new")
+
+    lenient = _report(new_dir, walk, tmp_path / "a", "--check", str(reference))
+    assert lenient.exit_code == 0, lenient.output
+    assert "new (not in the reference): l_knee/left/peak_abs_gear_torque_Nm" in lenient.stdout
+    strict = _report(new_dir, walk, tmp_path / "b", "--check", str(reference), "--strict")
+    assert strict.exit_code == 1
+    assert "missing in reference: l_knee/left/rms_gear_torque_Nm" in strict.stderr
+
+
+def test_the_same_inputs_give_the_same_bytes(tmp_path: Path, dirs: tuple[Path, Path]) -> None:
+    for name in ("a", "b"):
+        assert _report(*dirs, tmp_path / name).exit_code == 0
+    for name in ("report.md", "requirements.csv"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()

@@ -3,12 +3,22 @@ from __future__ import annotations
 import io
 import math
 
+import numpy as np
 import pandas as pd
 import pytest
 
-from runpattern.analysis import METRIC_QUANTITIES, RunData, steady_state_window
+from runpattern.analysis import (
+    GEAR_QUANTITIES,
+    METRIC_QUANTITIES,
+    OPTIONAL_QUANTITIES,
+    STOP_QUANTITIES,
+    RunData,
+    steady_state_window,
+)
+from runpattern.analysis.floors import POWER_FLOOR_W, SPEED_FLOOR_RAD_S, TORQUE_FLOOR_NM
 from runpattern.errors import ReportError
 from runpattern.report import REQUIREMENT_COLUMNS, requirements_table
+from runpattern.report.requirements import ratio
 
 ROLE_ORDER = ["crotch", "knee", "ankle_pitch", "ankle_roll", "hip_roll", "hip_yaw"]
 RUN_SCALE = 3.0  # run joint speeds and torques are 3 × the walk's
@@ -124,3 +134,75 @@ def test_fallen_baseline_is_refused(make_run):
 
 def test_standing_run_labels_nothing(make_run):
     assert not _table(make_run)["from_fallen_run"].any()
+
+
+def _with_columns(run, columns):
+    """The run with log columns added or replaced (name → values)."""
+    log = run.log.copy()
+    for name, values in columns.items():
+        log[name] = values
+    return RunData.from_frames(log, dict(run.summary), name=run.name)
+
+
+def _quiet_hip_yaw_walk(make_run, peak_rad_s):
+    """A walk whose hip yaw joints peak at peak_rad_s [rad/s]."""
+    walk = make_run(gait="walk", name="baseline", mass_kg=120.0)
+    wave = np.cos(2 * np.pi * walk.time_s)
+    return _with_columns(walk, {f"dq_{s}_hip_yaw": peak_rad_s * wave for s in ("l", "r")})
+
+
+def test_a_ratio_against_a_baseline_below_its_floor_is_empty(make_run):
+    below = SPEED_FLOOR_RAD_S / 2  # 0.05 rad/s
+    table = _table(make_run, baseline=_quiet_hip_yaw_walk(make_run, below))
+    for side in ("left", "right", "max"):
+        row = _row(table, "hip_yaw", side, "peak_abs_speed_rad_s")
+        assert math.isnan(row["ratio"])
+        assert row["baseline"] == pytest.approx(below, rel=1e-12)  # both raw numbers kept
+        assert row["value"] > 0.0
+    # the same joint's torque baseline is far above 1 N·m: its ratio stays
+    assert _row(table, "hip_yaw", "left", "peak_abs_torque_Nm")["ratio"] == pytest.approx(3.0)
+    # the CSV writes the empty ratio as an empty field and reads back NaN
+    csv = table.to_csv(index=False)
+    back = pd.read_csv(io.StringIO(csv))
+    hip_yaw = back[(back["role"] == "hip_yaw") & (back["quantity"] == "peak_abs_speed_rad_s")]
+    assert hip_yaw["ratio"].isna().all() and hip_yaw["baseline"].notna().all()
+
+
+def test_a_baseline_at_its_floor_gives_a_ratio(make_run):
+    table = _table(make_run, baseline=_quiet_hip_yaw_walk(make_run, SPEED_FLOOR_RAD_S))
+    row = _row(table, "hip_yaw", "left", "peak_abs_speed_rad_s")
+    # run: hip yaw (joint 0) left peak 3 × 1 × 1.2 = 3.6 rad/s over 0.1 rad/s
+    assert row["ratio"] == pytest.approx(3.6 / SPEED_FLOOR_RAD_S, rel=1e-12)
+
+
+def test_ratio_floors_per_kind_of_quantity():
+    assert math.isnan(ratio(5.0, 0.99, TORQUE_FLOOR_NM))
+    assert ratio(5.0, 1.0, TORQUE_FLOOR_NM) == 5.0
+    assert math.isnan(ratio(5.0, -0.5, POWER_FLOOR_W))
+    assert math.isnan(ratio(5.0, math.nan, POWER_FLOOR_W))
+
+
+def test_gear_and_stop_rows_when_the_log_has_them(make_run):
+    run = make_run(scale=RUN_SCALE, mass_kg=120.0)
+    knee_wave = np.cos(2 * np.pi * run.time_s)
+    extra = {}
+    for joint in run.joints:
+        extra[f"tau_gear_{joint.name}"] = 2.0 * run.column("tau_", joint)
+        extra[f"tau_stop_{joint.name}"] = np.zeros(len(run.log))
+    extra["tau_stop_l_knee"] = np.where(knee_wave > 0.99, 50.0, 0.0)
+    table = _table(make_run, run=_with_columns(run, extra))
+    quantities = list(dict.fromkeys(table["quantity"]))
+    assert quantities == [*METRIC_QUANTITIES, *OPTIONAL_QUANTITIES]
+    assert all("gear" in q for q in GEAR_QUANTITIES) and all("stop" in q for q in STOP_QUANTITIES)
+    gear = _row(table, "knee", "left", "peak_abs_gear_torque_Nm")
+    # gear torque 2 × tau: 2 × 10 × 4 × 1.2 × 3 N·m; the old-format walk has none
+    assert gear["value"] == pytest.approx(288.0, rel=1e-12) and gear["unit"] == "N·m"
+    assert math.isnan(gear["baseline"]) and math.isnan(gear["ratio"])
+    assert _row(table, "knee", "max", "peak_abs_stop_torque_Nm")["value"] == 50.0
+    assert _row(table, "knee", "right", "rms_stop_torque_Nm")["value"] == 0.0
+    assert set(table["mode"]) == {"paper_pd"}
+
+
+def test_an_old_log_has_no_gear_or_stop_rows(make_run):
+    table = _table(make_run)
+    assert not table["quantity"].str.contains("gear|stop").any()
