@@ -90,7 +90,20 @@ def running_log(
     return RunData.from_frames(pd.DataFrame(columns), summary, name="run")
 
 
+class RunningLogBuilder:
+    """:func:`running_log` with its timing constants, for tests to compute expectations from."""
+
+    step_s = STEP_S
+    stance_s = STANCE_S
+    stride_s = STRIDE_S
+    first_touchdown_s = FIRST_TOUCHDOWN_S
+    speed_m_s = SPEED_M_S
+
+    def __call__(self, **kwargs: Any) -> RunData:
+        return running_log(**kwargs)
+
+
 @pytest.fixture
-def make_running_log() -> Callable[..., RunData]:
-    """The hand-built running-log builder :func:`running_log`."""
-    return running_log
+def make_running_log() -> RunningLogBuilder:
+    """The hand-built running-log builder :func:`running_log` and its constants."""
+    return RunningLogBuilder()

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import FIRST_TOUCHDOWN_S, SPEED_M_S, STANCE_S, STEP_S, STRIDE_S
 
 from runpattern.analysis import airborne, steady_state_window, stride_table, touchdown_times_s
 from runpattern.analysis.periodicity import (
@@ -19,13 +18,15 @@ from runpattern.analysis.window import (
 )
 
 ONSET_S = 3.5  # the transient ends here
+SPEED_M_S = 3.0  # the builder's running speed [m/s]
+STRIDE_S = 0.6  # the builder's stride [s]
 
 
 def test_touchdowns_alternate_and_a_bounce_is_one_touchdown(make_running_log):
     for bounce in (False, True):
         run = make_running_log(duration_s=2.0, bounce=bounce)
         # right at 0.05 + 0.6 k s, left at 0.35 + 0.6 k s: exactly on the 1 ms grid
-        expected = FIRST_TOUCHDOWN_S + STEP_S * np.arange(7)
+        expected = make_running_log.first_touchdown_s + make_running_log.step_s * np.arange(7)
         np.testing.assert_allclose(touchdown_times_s(run), expected, atol=1e-9)  # [s]
 
 
@@ -33,8 +34,9 @@ def test_flight_time_counts_a_bounce_gap(make_running_log):
     plain, bouncing = make_running_log(), make_running_log(bounce=True)
     table = stride_table(plain, 1.0, 8.0)
     flight = table.values[:, 1]
-    # two flights of STEP_S − STANCE_S = 0.12 s per stride, to one sample
-    np.testing.assert_allclose(flight, 2 * (STEP_S - STANCE_S), atol=1e-9)  # [s]
+    # two flights of step − stance = 0.12 s per stride, to one sample
+    step_s, stance_s = make_running_log.step_s, make_running_log.stance_s
+    np.testing.assert_allclose(flight, 2 * (step_s - stance_s), atol=1e-9)  # [s]
     gap_s = 0.014  # per landing, two landings a stride
     np.testing.assert_allclose(stride_table(bouncing, 1.0, 8.0).values[:, 1], flight + 2 * gap_s)
     assert table.features[1].name == "flight time"
@@ -52,7 +54,7 @@ def test_stride_features_are_hand_computed(make_running_log):
     knee = names.index("peak |torque| l_knee")
     np.testing.assert_allclose(table.values[:, knee], 200.0, rtol=1e-4)  # grid within 1e-4
     assert not any("elbow" in name for name in names)
-    np.testing.assert_allclose(table.values[:, 0], SPEED_M_S, rtol=1e-12)
+    np.testing.assert_allclose(table.values[:, 0], make_running_log.speed_m_s, rtol=1e-12)
     assert table.steady_changes().all()
 
 
@@ -105,6 +107,6 @@ def test_too_few_strides_falls_back(make_running_log):
     assert f"fewer than {MIN_STEADY_STRIDES}" in window.note
 
 
-def test_tolerances_are_the_stated_ones():
+def test_tolerances_and_builder_constants(make_running_log):
     assert (SPEED_TOLERANCE, FLIGHT_TIME_TOLERANCE, PEAK_TOLERANCE) == (0.03, 0.10, 0.10)
-    assert STANCE_S < STEP_S
+    assert (make_running_log.speed_m_s, make_running_log.stride_s) == (SPEED_M_S, STRIDE_S)
