@@ -97,7 +97,7 @@ def run_files(
     frame_times_s: Collection[float],
     gif_times_s: Collection[float],
 ) -> dict[str, bytes]:
-    """The files of a run directory: log.csv, summary.json, frames/*.png, run.gif.
+    """The files of a run directory: log.csv, summary.json, timing.json, frames/*.png, run.gif.
 
     Args:
         result: The simulation's result, its snapshots included.
@@ -115,6 +115,8 @@ def run_files(
     files = {
         "log.csv": csv_bytes(result.log, LOG_FLOAT_FORMAT),
         "summary.json": json_bytes(summary),
+        # Wall-clock numbers differ run to run: beside the summary, not in it.
+        "timing.json": json_bytes(result.timing.to_dict()),
     }
     frame_times, gif_times = (
         set(np.round(list(times), SNAPSHOT_TIME_DECIMALS)) for times in (frame_times_s, gif_times_s)

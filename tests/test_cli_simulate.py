@@ -20,14 +20,13 @@ SUMMARY_KEYS = {
     "mean_speed_m_s",
     "planned_speed_m_s",
     "heading_drift_deg",
+    "heading_peak_deg",
     "mean_flight_time_s",
     "mean_support_time_s",
     "grf_mean_over_mg",
     "slip_m",
     "robot_mass_kg",
     "dt_s",
-    "wall_time_s",
-    "sim_steps_per_s",
     "mode",
     "gait",
     "joint_roles",
@@ -54,6 +53,11 @@ def test_run_directory_contract(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) >= SUMMARY_KEYS
+    # Wall-clock numbers differ run to run: beside the summary, never in it.
+    assert not {"wall_time_s", "sim_steps_per_s"} & set(summary)
+    timing = json.loads((out / "timing.json").read_text())
+    assert set(timing) == {"wall_time_s", "sim_steps", "sim_steps_per_s"}
+    assert timing["sim_steps"] == 400
     assert summary["fell"] is False and summary["mode"] == "paper_pd"
     assert abs(summary["robot_mass_kg"] - 117.0) < 0.5
     log = pd.read_csv(out / "log.csv")

@@ -245,6 +245,30 @@ class Backend(abc.ABC):
     def gravity_m_s2(self) -> float:
         """Magnitude of gravity in [m/s^2]."""
 
+    @property
+    @abc.abstractmethod
+    def joint_position_limits(self) -> tuple[FloatArray, FloatArray]:
+        """(lower, upper) position limits (n,) each in [rad] of the actuated joints.
+
+        ±inf where a joint has no limit. The engine does not enforce them: the
+        simulate loop applies its own stops there
+        (:class:`~runpattern.sim.joint_stops.JointStops`), whose torque it logs.
+        """
+
+    @property
+    @abc.abstractmethod
+    def reflected_inertia_kg_m2(self) -> FloatArray:
+        """Reflected rotor inertia N²·I_rotor (n,) in [kg·m²] of the modelled rotors; 0 if none."""
+
+    @abc.abstractmethod
+    def joint_inertia_kg_m2(self) -> FloatArray:
+        """Effective inertia (n,) in [kg·m²] each actuated joint feels in the current pose.
+
+        1 / (M⁻¹)ᵢᵢ of the joint-space inertia M with the base and every other
+        joint free and the rotors included: the smallest inertia the joint can
+        feel (contacts and stiff neighbours only add to it).
+        """
+
     @abc.abstractmethod
     def reset(
         self,

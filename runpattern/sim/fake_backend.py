@@ -2,9 +2,12 @@
 
 Each actuated joint is an independent rotor of inertia ``inertia_kgm2`` driven
 by its torque alone (no gravity, no coupling), stepped semi-implicitly:
-q̇ₖ₊₁ = q̇ₖ + τₖ/I·Δt, qₖ₊₁ = qₖ + q̇ₖ₊₁·Δt. The base stays where it was put,
-turned by a scripted roll; the foot contacts and a non-foot contact are
-scripted functions of time. Every torque applied is kept (:attr:`torques_Nm`).
+q̇ₖ₊₁ = q̇ₖ + τₖ/I·Δt, qₖ₊₁ = qₖ + q̇ₖ₊₁·Δt. Of that inertia,
+``reflected_inertia_kgm2`` is reported as a geared rotor's; the position limits
+it reports (default none) are not enforced, as in the pybullet backend: the
+loop's stops do that. The base stays where it was put, turned by a scripted
+roll; the foot contacts and a non-foot contact are scripted functions of time.
+Every torque applied is kept (:attr:`torques_Nm`).
 It is a test double, not a physics engine: use it to check what the loop
 records, when it stops, and what a controller commands.
 """
@@ -48,6 +51,10 @@ class FakeBackend(Backend):
             default upright.
         non_foot_contact_s: From this time in [s] a link other than a foot touches the
             ground (``"trunk"``); None for never.
+        reflected_inertia_kgm2: The part of ``inertia_kgm2`` reported as reflected rotor
+            inertia N²·I_rotor in [kg·m²], every joint.
+        limits_rad: (lower, upper) position limits in [rad], one value for every joint;
+            default (−inf, +inf).
     """
 
     def __init__(
@@ -59,11 +66,20 @@ class FakeBackend(Backend):
         contacts: Callable[[float], FootContacts] | None = None,
         base_roll_rad: Callable[[float], float] | None = None,
         non_foot_contact_s: float | None = None,
+        reflected_inertia_kgm2: float = 0.0,
+        limits_rad: tuple[float, float] = (-np.inf, np.inf),
     ) -> None:
         if dt_s <= 0.0 or inertia_kgm2 <= 0.0:
             raise SimulationError(
                 f"dt_s = {dt_s!r}, inertia_kgm2 = {inertia_kgm2!r}: both must be positive"
             )
+        if not 0.0 <= reflected_inertia_kgm2 < inertia_kgm2:
+            raise SimulationError(
+                f"reflected_inertia_kgm2 = {reflected_inertia_kgm2!r}: must lie in "
+                f"[0, inertia_kgm2 = {inertia_kgm2!r})"
+            )
+        self.reflected_inertia_kgm2 = reflected_inertia_kgm2
+        self.limits_rad = limits_rad
         self._dt_s = dt_s
         self.inertia_kgm2 = inertia_kgm2
         self._mass_kg = mass_kg
@@ -121,6 +137,21 @@ class FakeBackend(Backend):
     def gravity_m_s2(self) -> float:
         """The gravity given at construction in [m/s²]."""
         return self._gravity_m_s2
+
+    @property
+    def joint_position_limits(self) -> tuple[FloatArray, FloatArray]:
+        """The limits given at construction, (n,) each in [rad]."""
+        n = len(self._loaded().joint_names)
+        return np.full(n, float(self.limits_rad[0])), np.full(n, float(self.limits_rad[1]))
+
+    @property
+    def reflected_inertia_kg_m2(self) -> FloatArray:
+        """The reflected inertia given at construction, (n,) in [kg·m²]."""
+        return np.full(len(self._loaded().joint_names), self.reflected_inertia_kgm2)
+
+    def joint_inertia_kg_m2(self) -> FloatArray:
+        """Every joint's rotor inertia ``inertia_kgm2``, (n,) in [kg·m²]."""
+        return np.full(len(self._loaded().joint_names), self.inertia_kgm2)
 
     def reset(
         self,

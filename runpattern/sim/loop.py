@@ -1,11 +1,17 @@
 """The simulate loop: precomputed references, batch reads and writes, fall check, log.
 
 Each step k at time t = k·Δt: read the joints, base and foot contacts; stop
-on a fall; ask the controller for actuator torques τ; write them in one call;
-log the row (state at t, τ held over [t, t + Δt]; with a planned ZMP, also
-the measured ZMP of the contact points, :mod:`runpattern.sim.zmp`); step the engine. Rotor
-inertia, if any, is part of the loaded robot (:mod:`runpattern.sim.rotor_inertia`). References are
-resampled onto the Δt grid before the loop, so the loop only indexes arrays.
+on a fall; ask the controller for actuator torques τ (clipped to the torque
+limits, if any); add the joint stops' torque τ_stop (:mod:`runpattern.sim.joint_stops`;
+the engine enforces no position limit); write τ + τ_stop in one call; log the
+row (state at t, τ and τ_stop held over [t, t + Δt]; with a planned ZMP, also
+the measured ZMP of the contact points, :mod:`runpattern.sim.zmp`); step the
+engine. The row's gearbox torque τ − N²·I_rotor·q̈ is filled in at step k + 1,
+from the velocity change over the step (:func:`~runpattern.sim.rotor_inertia.gearbox_torque_Nm`);
+after the last row (a fall's included) the engine takes one more step for it.
+Rotor inertia, if any, is part of the loaded robot (:mod:`runpattern.sim.rotor_inertia`).
+References are resampled onto the Δt grid before the loop, so the loop only
+indexes arrays.
 
 No user-interface code lives here: the CLI passes a ``progress`` callback.
 """
@@ -25,9 +31,12 @@ from runpattern.errors import SimulationError
 from .backend import Backend
 from .controllers.base import Controller, JointReferences
 from .falls import Fall, FallDetector
+from .joint_stops import JointStops
 from .recorder import Recorder, SlipRecorder
+from .rotor_inertia import gearbox_torque_Nm
 from .snapshots import CameraSettings, Snapshot, capture
 from .summary import RunInfo, RunSummary, summarize
+from .timing import RunTiming
 from .zmp import ZmpReference, measure_zmp
 
 __all__ = [
@@ -118,15 +127,17 @@ class SimulationResult:
 
     Attributes:
         log: The ``log.csv`` table.
-        info: Run facts outside the log (fall, slips, timing).
+        info: Run facts outside the log (fall, slips, mass, step).
         summary: The ``summary.json`` numbers.
         snapshots: Rendered frames.
+        timing: The loop's wall-clock cost (``timing.json``).
     """
 
     log: pd.DataFrame
     info: RunInfo
     summary: RunSummary
     snapshots: tuple[Snapshot, ...]
+    timing: RunTiming
 
     @property
     def fall(self) -> Fall | None:
@@ -204,6 +215,10 @@ def simulate(
     _reset(backend, initial)
     controller.reset(refs, backend.dt_s)
     run = _Run(backend, controller, refs, fall_detector or FallDetector(), options)
+    # Stops sized on the inertia of the start pose (docs/controller.md, "Joint stops").
+    run.stops = JointStops.from_inertia(
+        *backend.joint_position_limits, backend.joint_inertia_kg_m2(), backend.dt_s
+    )
     if zmp_reference is not None:
         run.zmp_refs = zmp_reference.on_grid(backend.dt_s, refs.n_samples)
     return run.execute(round(duration / backend.dt_s), progress)
@@ -234,6 +249,11 @@ class _Run:
         self.fall: Fall | None = None
         self.recorder = Recorder(backend.joint_names, 1)
         self.zmp_refs: FloatArray | None = None
+        self.stops = JointStops.none(len(backend.joint_names))
+        self.reflected_kg_m2 = backend.reflected_inertia_kg_m2
+        # The last logged row waiting for its gearbox torque: (row, q̇ at its step, τ).
+        self.pending: tuple[int, FloatArray, FloatArray] | None = None
+        self.pending_stepped = False
 
     def execute(self, n_steps: int, progress: ProgressCallback | None) -> SimulationResult:
         """Step n_steps times (or until a fall) and collect the result."""
@@ -252,23 +272,49 @@ class _Run:
             steps_done += 1
             if progress is not None and k % self.options.progress_every_steps == 0:
                 progress(k * dt, n_steps * dt)
+        wall_time_s = time.perf_counter() - start
+        self.finish_pending_row()
         info = RunInfo(
             fall=self.fall,
             slips_m=tuple(self.slips.slips_m),
             robot_mass_kg=self.backend.robot_mass_kg,
             gravity_m_s2=self.backend.gravity_m_s2,
             dt_s=dt,
-            wall_time_s=time.perf_counter() - start,
             sim_steps=steps_done,
             controller=self.controller.name,
         )
         log = self.recorder.to_dataframe()
-        return SimulationResult(log, info, summarize(log, info), tuple(self.snapshots))
+        return SimulationResult(
+            log,
+            info,
+            summarize(log, info),
+            tuple(self.snapshots),
+            RunTiming(wall_time_s=wall_time_s, sim_steps=steps_done),
+        )
+
+    def finish_pending_row(self) -> None:
+        """Fill the last logged row's gearbox torque, stepping once more if the run ended there."""
+        if self.pending is None:
+            return
+        if not self.pending_stepped:
+            self.backend.step()
+        self.fill_gear_torque(self.backend.joint_states()[1])
+
+    def fill_gear_torque(self, dq_next: FloatArray) -> None:
+        """Gearbox torque of the pending row from the velocity one step after it."""
+        if self.pending is None:
+            return
+        row, dq, tau = self.pending
+        self.recorder.set_gear_torque(
+            row, gearbox_torque_Nm(tau, self.reflected_kg_m2, dq, dq_next, self.backend.dt_s)
+        )
+        self.pending = None
 
     def step(self, k: int, t: float, snapshot: bool) -> bool:
         """One control step at time t; False when the run ends here (a fall)."""
         backend = self.backend
         q, dq = backend.joint_states()
+        self.fill_gear_torque(dq)
         base = backend.base_state()
         contacts = backend.foot_contacts()
         new_fall = None
@@ -279,21 +325,25 @@ class _Run:
         limits = self.options.torque_limits_Nm
         if limits is not None:
             tau = np.clip(tau, -limits, limits)
-        backend.apply_torques(tau)
+        tau_stop = self.stops.torques(q, dq)
+        backend.apply_torques(tau + tau_stop)
         # The fall's own row is always logged, whatever the logging rate.
         if k % self.options.record_every == 0 or new_fall is not None:
             i = min(k, self.refs.n_samples - 1)
-            self.recorder.record(
-                t, base, q, dq, tau, contacts, self.refs.q_ref_rad[i],
+            row = self.recorder.record(
+                t, base, q, dq, tau, tau_stop, contacts, self.refs.q_ref_rad[i],
                 self.refs.dq_ref_rad_s[i], self.base_refs[i], int(self.refs.phase[i]),
                 self._zmp_row(i),
             )  # fmt: skip
+            self.pending = (row, dq, np.array(tau, dtype=float))
+            self.pending_stepped = False
         if new_fall is not None and self.options.stop_on_fall:
             return False
         self.slips.update((contacts.left.in_contact, contacts.right.in_contact), self.feet)
         if snapshot:
             self.snapshots.append(capture(backend, t, self.options.camera))
         backend.step()
+        self.pending_stepped = True
         return True
 
     def _zmp_row(self, i: int) -> FloatArray | None:

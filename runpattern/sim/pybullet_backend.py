@@ -8,10 +8,16 @@ default velocity motors disabled (``VELOCITY_CONTROL`` with force 0) so that
 ``TORQUE_CONTROL`` set before every step is the only actuation. In torque
 control pybullet reports no applied torque: the caller logs what it commands.
 
-Rotor inertia: when the load spec lists rotors, a temporary copy of the URDF
-with rotor links is loaded and each rotor is tied to its joint by a
-``JOINT_GEAR`` constraint (see :mod:`runpattern.sim.rotor_inertia`); rotor
-joints are not actuated and rotor links are left out of the robot's mass.
+The robot is loaded from a temporary copy of its URDF, removed right after
+loading, in which the actuated joints have no position limits: pybullet would
+enforce them with constraints whose torque it does not report, and the simulate
+loop applies stops of its own instead (:mod:`runpattern.sim.joint_stops`); the
+limits are read from the original file (:attr:`PybulletBackend.joint_position_limits`).
+
+Rotor inertia: when the load spec lists rotors, the copy also has rotor links
+and each rotor is tied to its joint by a ``JOINT_GEAR`` constraint (see
+:mod:`runpattern.sim.rotor_inertia`); rotor joints are not actuated and rotor
+links are left out of the robot's mass.
 
 Friction: Bullet combines the friction coefficients of two touching bodies
 by multiplying them, so every robot link gets coefficient 1 and the plane the
@@ -49,7 +55,8 @@ from .backend import (
     SimSettings,
     SoleRectangle,
 )
-from .rotor_inertia import GearedRotor, urdf_with_rotors
+from .joint_stops import urdf_joint_limits, urdf_without_limits
+from .rotor_inertia import GearedRotor, reflected_inertia_kg_m2, urdf_with_rotors
 
 __all__ = ["PybulletBackend", "import_pybullet"]
 
@@ -142,6 +149,11 @@ class PybulletBackend(Backend):
         self._dof_joint_indices: list[int] = []
         self._joint_index_by_name: dict[str, int] = {}
         self._rotor_pairs: list[tuple[int, int, float]] = []
+        self._limits: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._reflected_kg_m2 = np.zeros(0)
+        # Maps (base, non-rotor joint) velocities onto every DoF pybullet has (rotors too).
+        self._gear_map = np.zeros((0, 0))
+        self._actuated_columns: list[int] = []
         self._link_index_by_name: dict[str, int] = {}
         self._foot_indices: tuple[int, int] = (0, 0)
         self._foot_groups: tuple[frozenset[int], frozenset[int]] = (frozenset(), frozenset())
@@ -194,23 +206,26 @@ class PybulletBackend(Backend):
         self._configure_links()
         self._disable_default_motors()
         self._gear_rotors(spec.rotors)
+        self._build_gear_map(spec)
 
     def _load_urdf(self, spec: RobotLoadSpec) -> int:
-        """Load the URDF, or a temporary copy with rotor links when rotors are requested."""
-        if not spec.rotors:
-            return self._load_urdf_file(spec.urdf_path, spec.fixed_base)
+        """Load a temporary copy of the URDF: actuated joints unlimited, rotor links if any."""
+        original = spec.urdf_path.read_text(encoding="utf-8")
+        self._limits = urdf_joint_limits(original, spec.joint_names)
+        self._reflected_kg_m2 = reflected_inertia_kg_m2(spec.joint_names, spec.rotors)
+        # urdf_with_rotors also makes mesh paths absolute, so the copy loads from anywhere.
         text = urdf_with_rotors(
-            spec.urdf_path.read_text(encoding="utf-8"), spec.rotors, spec.urdf_path.parent
+            urdf_without_limits(original, spec.joint_names), spec.rotors, spec.urdf_path.parent
         )
         # pybullet loads only from files: an internal copy, removed right after loading.
-        with tempfile.TemporaryDirectory(prefix="runpattern-rotors-") as folder:
+        with tempfile.TemporaryDirectory(prefix="runpattern-urdf-") as folder:
             path = Path(folder) / spec.urdf_path.name
             path.write_text(text, encoding="utf-8")
             self._call("setAdditionalSearchPath", str(spec.urdf_path.parent))
-            return self._load_urdf_file(path, spec.fixed_base)
+            return self._load_urdf_file(path, spec.fixed_base, spec.urdf_path)
 
-    def _load_urdf_file(self, path: Path, fixed_base: bool) -> int:
-        """Load one URDF file with the inertia from the file."""
+    def _load_urdf_file(self, path: Path, fixed_base: bool, original: Path) -> int:
+        """Load one URDF file with the inertia from the file (errors name the original)."""
         try:
             return int(
                 self._call(
@@ -221,7 +236,7 @@ class PybulletBackend(Backend):
                 )
             )
         except self._p.error as exc:
-            raise SimulationError(f"pybullet cannot load {str(path)!r}: {exc}") from exc
+            raise SimulationError(f"pybullet cannot load {str(original)!r}: {exc}") from exc
 
     def _gear_rotors(self, rotors: tuple[GearedRotor, ...]) -> None:
         """Tie each rotor to its joint: rotor speed = −N × joint speed (JOINT_GEAR)."""
@@ -252,6 +267,29 @@ class PybulletBackend(Backend):
                 "changeDynamics", self._robot, rotor_index, maxJointVelocity=ROTOR_MAX_SPEED_RAD_S
             )
             self._rotor_pairs.append((rotor_index, joint_index, rotor.gear_ratio))
+
+    def _build_gear_map(self, spec: RobotLoadSpec) -> None:
+        """The matrix G with q̇_all = G·[base twist; q̇ of the non-rotor joints].
+
+        Identity on the base and on every joint, −N from a joint to its rotor (the
+        gear's q̇_rotor = −N·q̇_joint); G has one row per DoF of pybullet's mass
+        matrix and is used to reduce it to the joints the gears leave free.
+        """
+        base_dofs = 0 if spec.fixed_base else 6
+        rotor_index_of = {joint: rotor for rotor, joint, _ in self._rotor_pairs}
+        ratio_of = {joint: ratio for _, joint, ratio in self._rotor_pairs}
+        rotor_links = set(rotor_index_of.values())
+        row_of = {index: base_dofs + k for k, index in enumerate(self._dof_joint_indices)}
+        free = [index for index in self._dof_joint_indices if index not in rotor_links]
+        column_of = {index: base_dofs + k for k, index in enumerate(free)}
+        gear_map = np.zeros((base_dofs + len(self._dof_joint_indices), base_dofs + len(free)))
+        gear_map[:base_dofs, :base_dofs] = np.eye(base_dofs)
+        for index in free:
+            gear_map[row_of[index], column_of[index]] = 1.0
+            if index in rotor_index_of:
+                gear_map[row_of[rotor_index_of[index]], column_of[index]] = -ratio_of[index]
+        self._gear_map = gear_map
+        self._actuated_columns = [column_of[index] for index in self._joint_indices]
 
     def _spec_child_link(self, joint_name: str) -> str:
         """Name of the child link of a joint (its pybullet index is the joint's)."""
@@ -398,6 +436,39 @@ class PybulletBackend(Backend):
     def gravity_m_s2(self) -> float:
         """Magnitude of gravity in [m/s^2]."""
         return self._settings.gravity_m_s2
+
+    @property
+    def joint_position_limits(self) -> tuple[FloatArray, FloatArray]:
+        """(lower, upper) limits (n,) in [rad] from the URDF, which pybullet does not enforce."""
+        self._require_robot()
+        return self._limits[0].copy(), self._limits[1].copy()
+
+    @property
+    def reflected_inertia_kg_m2(self) -> FloatArray:
+        """N²·I_rotor (n,) in [kg·m²] of the rotors in the load spec; 0 for joints without."""
+        self._require_robot()
+        return self._reflected_kg_m2.copy()
+
+    def joint_inertia_kg_m2(self) -> FloatArray:
+        """Effective inertia 1/(M⁻¹)ᵢᵢ (n,) in [kg·m²] of each actuated joint, rotors included.
+
+        M is pybullet's mass matrix (``calculateMassMatrix``) at the current joint
+        positions, reduced through the gears (Gᵀ·M·G): the base and every other
+        joint free, each rotor turning −N times its joint.
+        """
+        self._require_robot()
+        positions = [
+            state[0] for state in self._call("getJointStates", self._robot, self._dof_joint_indices)
+        ]
+        mass_matrix = np.asarray(self._call("calculateMassMatrix", self._robot, positions))
+        if mass_matrix.shape[0] != self._gear_map.shape[0]:
+            raise SimulationError(
+                f"pybullet's mass matrix has {mass_matrix.shape[0]} DoFs; "
+                f"expected {self._gear_map.shape[0]}"
+            )
+        reduced = self._gear_map.T @ mass_matrix @ self._gear_map
+        inverse_diagonal = np.diag(np.linalg.inv(reduced))
+        return np.asarray(1.0 / inverse_diagonal[self._actuated_columns], dtype=float)
 
     @property
     def body_id(self) -> int:

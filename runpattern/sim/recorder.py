@@ -5,12 +5,16 @@ slices (no per-step dict or DataFrame building). Column contract, in order:
 
 ``t``, ``base_x/y/z`` [m], ``base_roll/pitch/yaw`` [rad], ``base_vx/vy/vz``
 [m/s]; for every actuated joint ``q_<joint>`` [rad], then ``dq_<joint>``
-[rad/s], ``tau_<joint>`` [N·m] (actuator output torque, rotor inertia
+[rad/s], ``tau_<joint>`` [N·m] (the motor torque referred to the joint: the
+controller's torque, clipped where torque limits are on; rotor acceleration
 included, see :mod:`runpattern.sim.rotor_inertia`), ``power_<joint>`` [W]
-(τ·q̇); ``fz_left``, ``fz_right`` [N], ``contact_left``, ``contact_right``
-(bool); ``q_ref_<joint>``, ``dq_ref_<joint>``, ``base_x/y/z_ref``,
-``base_vx/vy/vz_ref`` and ``phase`` (planned phase, by name). Logs of a
-gait with a planned ZMP (walking) end with the ZMP columns of
+(τ·q̇), ``tau_stop_<joint>`` [N·m] (the joint stop's torque,
+:mod:`runpattern.sim.joint_stops`), ``tau_gear_<joint>`` [N·m] (the gearbox
+output, τ − N²·I_rotor·q̈ over the row's step; τ for a joint without rotor;
+NaN until the step after the row is taken); ``fz_left``, ``fz_right`` [N],
+``contact_left``, ``contact_right`` (bool); ``q_ref_<joint>``,
+``dq_ref_<joint>``, ``base_x/y/z_ref``, ``base_vx/vy/vz_ref`` and ``phase``
+(planned phase, by name). Logs of a gait with a planned ZMP (walking) end with the ZMP columns of
 :data:`runpattern.sim.zmp.ZMP_COLUMNS`: measured ``zmp_x``, ``zmp_y``, planned
 ``zmp_x_ref``, ``zmp_y_ref`` and ``zmp_margin`` (depth of the measured ZMP
 inside the support polygon), all in [m], NaN where undefined.
@@ -54,7 +58,7 @@ BASE_REF_COLUMNS = (
     "base_vy_ref",
     "base_vz_ref",
 )
-JOINT_PREFIXES = ("q_", "dq_", "tau_", "power_")
+JOINT_PREFIXES = ("q_", "dq_", "tau_", "power_", "tau_stop_", "tau_gear_")
 #: Float format of log.csv: 9 significant digits (µrad, mN·m), fixed for determinism.
 LOG_FLOAT_FORMAT = "%.9g"
 JOINT_REF_PREFIXES = ("q_ref_", "dq_ref_")
@@ -98,11 +102,12 @@ class Recorder:
         self._rows = 0
         n = len(self.joint_names)
         # Column slices of each block; see log_columns for the order.
-        self._joints = slice(10, 10 + 4 * n)
-        self._feet = slice(10 + 4 * n, 14 + 4 * n)
-        self._refs = slice(14 + 4 * n, 20 + 6 * n)
-        self._phase = 20 + 6 * n
-        self._zmp = slice(21 + 6 * n, 21 + 6 * n + len(ZMP_COLUMNS))
+        self._joints = slice(10, 10 + 5 * n)
+        self._gear = slice(10 + 5 * n, 10 + 6 * n)
+        self._feet = slice(10 + 6 * n, 14 + 6 * n)
+        self._refs = slice(14 + 6 * n, 20 + 8 * n)
+        self._phase = 20 + 8 * n
+        self._zmp = slice(21 + 8 * n, 21 + 8 * n + len(ZMP_COLUMNS))
 
     @property
     def n_rows(self) -> int:
@@ -116,21 +121,23 @@ class Recorder:
         q: FloatArray,
         dq: FloatArray,
         tau_Nm: FloatArray,
+        tau_stop_Nm: FloatArray,
         contacts: FootContacts,
         q_ref: FloatArray,
         dq_ref: FloatArray,
         base_ref_in_world: FloatArray,
         phase: int,
         zmp: FloatArray | None = None,
-    ) -> None:
-        """Append one row.
+    ) -> int:
+        """Append one row; return its index (for :meth:`set_gear_torque`).
 
         Args:
             t: Time in [s].
             base: Measured base state.
             q: Joint positions (n,) in [rad].
             dq: Joint velocities (n,) in [rad/s].
-            tau_Nm: Actuator torques (n,) in [N·m].
+            tau_Nm: Motor torques referred to the joints (n,) in [N·m].
+            tau_stop_Nm: Joint-stop torques (n,) in [N·m].
             contacts: Foot contacts.
             q_ref: Joint position references (n,) in [rad].
             dq_ref: Joint velocity references (n,) in [rad/s].
@@ -149,7 +156,7 @@ class Recorder:
         row[1:4] = base.position_in_world
         row[4:7] = base.rpy_rad
         row[7:10] = base.linear_velocity_in_world
-        row[self._joints] = np.concatenate((q, dq, tau_Nm, tau_Nm * dq))
+        row[self._joints] = np.concatenate((q, dq, tau_Nm, tau_Nm * dq, tau_stop_Nm))
         row[self._feet] = (
             contacts.left.normal_force_N,
             contacts.right.normal_force_N,
@@ -161,6 +168,13 @@ class Recorder:
         if zmp is not None and self.with_zmp:
             row[self._zmp] = zmp
         self._rows += 1
+        return self._rows - 1
+
+    def set_gear_torque(self, row: int, tau_gear_Nm: FloatArray) -> None:
+        """Fill a recorded row's gearbox torques (n,) in [N·m], known one step later."""
+        if not 0 <= row < self._rows:
+            raise SimulationError(f"row {row} is not recorded (rows: {self._rows})")
+        self._buffer[row, self._gear] = tau_gear_Nm
 
     def to_dataframe(self) -> pd.DataFrame:
         """The recorded rows as the ``log.csv`` table (contacts bool, phase by name)."""

@@ -52,6 +52,7 @@ from runpattern.errors import SimulationError
 __all__ = [
     "ROTOR_MASS_KG",
     "GearedRotor",
+    "gearbox_torque_Nm",
     "geared_rotors",
     "reflected_inertia_kg_m2",
     "urdf_with_rotors",
@@ -147,6 +148,26 @@ def reflected_inertia_kg_m2(
     """Reflected inertia N² · I_rotor per joint, (n,) in [kg·m²]; 0 for joints without rotor."""
     by_joint = {rotor.joint_name: rotor.reflected_inertia_kg_m2 for rotor in rotors}
     return np.array([by_joint.get(name, 0.0) for name in joint_names])
+
+
+def gearbox_torque_Nm(
+    motor_torque_Nm: FloatArray,
+    reflected_inertia_kg_m2: FloatArray,
+    dq_rad_s: FloatArray,
+    dq_next_rad_s: FloatArray,
+    dt_s: float,
+) -> FloatArray:
+    """Torque the gearbox output carries over one step, (n,) in [N·m].
+
+    τ_gear = τ − N²·I_rotor·q̈ with q̈ = (q̇ₖ₊₁ − q̇ₖ)/Δt, the joint's
+    acceleration over the step the motor torque τ (referred to the joint) was
+    held: the motor torque less what accelerates its own rotor. The
+    engine's velocity step is q̇ₖ₊₁ = q̇ₖ + q̈·Δt (semi-implicit Euler, constraint
+    impulses included), so this difference is the step's acceleration, not an
+    estimate of it. A joint stop acts on the output side, in parallel with the
+    gearbox: it is not part of τ_gear (docs/controller.md, "Gearbox torque").
+    """
+    return motor_torque_Nm - reflected_inertia_kg_m2 * (dq_next_rad_s - dq_rad_s) / dt_s
 
 
 def _disk_inertia(axis: FloatArray, inertia_kg_m2: float) -> FloatArray:

@@ -1,18 +1,30 @@
 """Summary numbers of a run (``summary.json``), computed from its log.
 
-Steps, flights and support times come from the measured contact signals,
-not from the plan: a touchdown is a rising edge of a foot's contact flag, a
-flight is a maximal stretch of samples with neither foot in contact that
-begins after the first sample and ends before the last, a support is a
-maximal stretch of one foot's contact with both ends inside the log. At the
-log's sampling period Δt a stretch of k samples lasts k·Δt.
+Steps, flights and support times come from the logged vertical contact
+forces, not from the plan nor from the engine's contact flags (which report a
+grazing contact of ~0 N): a foot is on the ground while ``fz_<side>`` exceeds
+:data:`CONTACT_FORCE_THRESHOLD_N`, with two debounces (:func:`foot_on_ground`):
+an air gap shorter than :data:`MIN_AIR_GAP_S` between two contacts of the same
+foot, or before its first contact from the log's start (pybullet reports no
+force before its first step), is part of the contact (a bounce at touchdown is
+one landing), and a
+contact shorter than :data:`MIN_CONTACT_S` that ends before the log does is no
+contact (a 1 ms touch is not a step). A touchdown is then the first sample of
+a foot's contact after the log's first sample; a flight is a maximal stretch
+with neither foot on the ground that begins after the first sample and ends
+before the last; a support is a maximal stretch of one foot's contact with both
+ends inside the log. At the log's sampling period Δt a stretch of k samples
+lasts k·Δt.
 
-Speed and ground force are averaged over the last whole strides, at most
-:data:`STRIDES_FOR_SPEED`, from one touchdown to the touchdown 2·k steps later:
-the speed is the base's horizontal displacement over that time (planned speed:
-the same for the planned base), the force is the mean of fz_left + fz_right
-over m·g. Heading drift is the largest |yaw − yaw at t = 0| of the run.
-Undefined values (no stride, no flight) are NaN, written as null.
+Speed, ground force and heading drift are taken over the last whole strides,
+at most :data:`STRIDES_FOR_SPEED`, from one touchdown to the touchdown 2·k
+steps later: the speed is the base's horizontal displacement over that time
+(planned speed: the same for the planned base), the force is the mean of
+fz_left + fz_right over m·g, the heading drift the change of the mean yaw of
+a stride from the first of those strides to the last ([deg], positive to the
+left; NaN with fewer than two strides). The heading peak is the largest
+|yaw − yaw at t = 0| of the run. Undefined values (no stride, no flight) are
+NaN, written as null. Timings are not results: :mod:`runpattern.sim.timing`.
 """
 
 from __future__ import annotations
@@ -26,7 +38,16 @@ from numpy.typing import NDArray
 
 from .falls import Fall
 
-__all__ = ["STRIDES_FOR_SPEED", "RunInfo", "RunSummary", "summarize"]
+__all__ = [
+    "CONTACT_FORCE_THRESHOLD_N",
+    "MIN_AIR_GAP_S",
+    "MIN_CONTACT_S",
+    "STRIDES_FOR_SPEED",
+    "RunInfo",
+    "RunSummary",
+    "foot_on_ground",
+    "summarize",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -36,6 +57,21 @@ STRIDES_FOR_SPEED = 10
 
 STEPS_PER_STRIDE = 2
 """Touchdowns per stride (left and right)."""
+
+CONTACT_FORCE_THRESHOLD_N = 20.0
+"""Vertical force in [N] above which a foot counts as on the ground: 1.7 % of HRP1's
+weight (1148 N), above the few newtons of a sole grazing the ground, far below a
+stance's force (docs/controller.md, "Summary metrics")."""
+
+MIN_AIR_GAP_S = 0.030
+"""Shortest air gap in [s] between two contacts of one foot that separates them: a
+shorter lift (the 14 ms bounce after a 3 ms first touch) belongs to the landing."""
+
+MIN_CONTACT_S = 0.010
+"""Shortest contact in [s] of a foot that counts (a 1–4 ms touch is not a step)."""
+
+TIME_TOLERANCE_S = 1e-9
+"""Slack in [s] on comparing a stretch's duration k·Δt with a minimum duration."""
 
 
 @dataclass(frozen=True)
@@ -48,7 +84,6 @@ class RunInfo:
         robot_mass_kg: Total robot mass in [kg].
         gravity_m_s2: Magnitude of gravity in [m/s^2].
         dt_s: Physics step in [s].
-        wall_time_s: Wall-clock duration of the loop in [s].
         sim_steps: Physics steps taken.
         controller: Controller name.
     """
@@ -58,7 +93,6 @@ class RunInfo:
     robot_mass_kg: float
     gravity_m_s2: float
     dt_s: float
-    wall_time_s: float
     sim_steps: int
     controller: str
 
@@ -75,14 +109,13 @@ class RunSummary:
     mean_speed_m_s: float
     planned_speed_m_s: float
     heading_drift_deg: float
+    heading_peak_deg: float
     mean_flight_time_s: float
     mean_support_time_s: float
     grf_mean_over_mg: float
     slip_m: float
     robot_mass_kg: float
     dt_s: float
-    wall_time_s: float
-    sim_steps_per_s: float
     controller: str
 
     def to_dict(self) -> dict[str, object]:
@@ -98,19 +131,54 @@ def rising_edges(flag: BoolArray) -> NDArray[np.intp]:
     return np.flatnonzero(flag[1:] & ~flag[:-1]) + 1
 
 
+def _true_runs(flag: BoolArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """(starts, ends) of every True stretch, ends exclusive (end − start samples long)."""
+    padded = np.concatenate(([0], flag.astype(np.int8), [0]))
+    change = np.diff(padded)
+    return np.flatnonzero(change == 1), np.flatnonzero(change == -1)
+
+
+def foot_on_ground(fz_N: FloatArray, dt_log_s: float) -> BoolArray:
+    """Whether a foot is on the ground at each log sample, from its vertical force.
+
+    On the ground while fz > CONTACT_FORCE_THRESHOLD_N, then: an air gap shorter
+    than MIN_AIR_GAP_S between two contacts, or before the first contact from the
+    log's start, is filled (a bounce is part of the landing; the engine reports no
+    force before its first step), and a contact shorter than MIN_CONTACT_S that ends before the last
+    sample is removed (a brief touch is no contact). A stretch of k samples
+    lasts k·Δt.
+
+    Args:
+        fz_N: Vertical contact force of one foot per sample (N,) in [N].
+        dt_log_s: The log's sampling period Δt in [s].
+    """
+    on = np.asarray(fz_N, dtype=float) > CONTACT_FORCE_THRESHOLD_N
+    starts, ends = _true_runs(on)
+    # Gaps before each contact: from the previous contact's end (or the log's start:
+    # the engine reports no force before its first step) to the contact's start.
+    gap_starts = np.concatenate(([0], ends[:-1])) if starts.size else starts
+    for gap_start, gap_end in zip(gap_starts, starts, strict=True):
+        if (gap_end - gap_start) * dt_log_s < MIN_AIR_GAP_S - TIME_TOLERANCE_S:
+            on[gap_start:gap_end] = True
+    starts, ends = _true_runs(on)
+    for start, end in zip(starts, ends, strict=True):
+        short = (end - start) * dt_log_s < MIN_CONTACT_S - TIME_TOLERANCE_S
+        if short and end < on.size:
+            on[start:end] = False
+    return on
+
+
 def complete_runs(flag: BoolArray) -> list[tuple[int, int]]:
     """(start, end) index pairs of the True stretches that begin and end inside the signal.
 
     ``end`` is the first False index after the stretch, so the stretch has end − start samples.
     """
-    starts = rising_edges(flag)
-    ends = np.flatnonzero(~flag[1:] & flag[:-1]) + 1
-    runs = []
-    for start in starts:
-        later = ends[ends > start]
-        if later.size:
-            runs.append((int(start), int(later[0])))
-    return runs
+    starts, ends = _true_runs(flag)
+    return [
+        (int(start), int(end))
+        for start, end in zip(starts, ends, strict=True)
+        if start > 0 and end < flag.size
+    ]
 
 
 def _mean_duration(time_s: FloatArray, runs: list[tuple[int, int]]) -> float:
@@ -134,16 +202,33 @@ def _speed(time_s: FloatArray, x: FloatArray, y: FloatArray, start: int, end: in
     return distance / float(time_s[end] - time_s[start])
 
 
+def _heading_drift_deg(yaw_rad: FloatArray, touchdowns: NDArray[np.intp]) -> float:
+    """Change of the stride-mean yaw from the first to the last stride of the window, [deg]."""
+    n_strides = min(STRIDES_FOR_SPEED, (touchdowns.size - 1) // STEPS_PER_STRIDE)
+    if n_strides < 2:
+        return math.nan
+    edges = touchdowns[-1 - STEPS_PER_STRIDE * n_strides :: STEPS_PER_STRIDE]
+    first = float(np.mean(yaw_rad[edges[0] : edges[1]]))
+    last = float(np.mean(yaw_rad[edges[-2] : edges[-1]]))
+    return math.degrees(last - first)
+
+
+def _log_period_s(time_s: FloatArray) -> float:
+    """The log's sampling period in [s] (its median spacing; 0 for fewer than two rows)."""
+    return float(np.median(np.diff(time_s))) if time_s.size > 1 else 0.0
+
+
 def summarize(log: pd.DataFrame, info: RunInfo) -> RunSummary:
     """Compute the run summary from a ``log.csv`` table and the run facts.
 
     Args:
         log: The table of :meth:`runpattern.sim.recorder.Recorder.to_dataframe`.
-        info: Fall, slips, mass, timing and controller of the run.
+        info: Fall, slips, mass, step and controller of the run.
     """
     t = log["t"].to_numpy(dtype=float)
-    left = log["contact_left"].to_numpy(dtype=bool)
-    right = log["contact_right"].to_numpy(dtype=bool)
+    dt_log = _log_period_s(t)
+    left = foot_on_ground(log["fz_left"].to_numpy(dtype=float), dt_log)
+    right = foot_on_ground(log["fz_right"].to_numpy(dtype=float), dt_log)
     touchdowns = np.sort(np.concatenate((rising_edges(left), rising_edges(right))))
     flights = complete_runs(~(left | right))
     supports = complete_runs(left) + complete_runs(right)
@@ -165,14 +250,13 @@ def summarize(log: pd.DataFrame, info: RunInfo) -> RunSummary:
         steps_with_flight=len(flights),
         mean_speed_m_s=speed,
         planned_speed_m_s=planned,
-        heading_drift_deg=float(np.rad2deg(np.max(np.abs(yaw - yaw[0])))) if yaw.size else 0.0,
+        heading_drift_deg=_heading_drift_deg(yaw, touchdowns),
+        heading_peak_deg=float(np.rad2deg(np.max(np.abs(yaw - yaw[0])))) if yaw.size else 0.0,
         mean_flight_time_s=_mean_duration(t, flights),
         mean_support_time_s=_mean_duration(t, supports),
         grf_mean_over_mg=grf,
         slip_m=float(np.mean(info.slips_m)) if info.slips_m else math.nan,
         robot_mass_kg=info.robot_mass_kg,
         dt_s=info.dt_s,
-        wall_time_s=info.wall_time_s,
-        sim_steps_per_s=info.sim_steps / info.wall_time_s if info.wall_time_s > 0 else math.nan,
         controller=info.controller,
     )

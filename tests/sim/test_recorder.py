@@ -17,6 +17,7 @@ def test_columns_are_exactly_the_contract():
         "base_vx", "base_vy", "base_vz",
         "q_l_knee", "q_r_knee", "dq_l_knee", "dq_r_knee",
         "tau_l_knee", "tau_r_knee", "power_l_knee", "power_r_knee",
+        "tau_stop_l_knee", "tau_stop_r_knee", "tau_gear_l_knee", "tau_gear_r_knee",
         "fz_left", "fz_right", "contact_left", "contact_right",
         "q_ref_l_knee", "q_ref_r_knee", "dq_ref_l_knee", "dq_ref_r_knee",
         "base_x_ref", "base_y_ref", "base_z_ref", "base_vx_ref", "base_vy_ref", "base_vz_ref",
@@ -25,7 +26,7 @@ def test_columns_are_exactly_the_contract():
     assert log_columns(JOINTS) == expected
 
 
-def _row(recorder: Recorder, t: float) -> None:
+def _row(recorder: Recorder, t: float) -> int:
     base = BaseState(
         position_in_world=np.array([1.0, 2.0, 3.0]),
         orientation_xyzw=np.array([0.0, 0.0, 0.0, 1.0]),
@@ -34,17 +35,18 @@ def _row(recorder: Recorder, t: float) -> None:
         angular_velocity_in_world=np.zeros(3),
     )
     contacts = FootContacts(ContactReading(800.0, True), ContactReading(0.0, False))
-    recorder.record(
+    return recorder.record(
         t, base, np.array([0.5, 0.6]), np.array([2.0, -3.0]), np.array([100.0, 10.0]),
-        contacts, np.array([0.55, 0.65]), np.array([2.5, -3.5]),
+        np.array([0.0, -7.0]), contacts, np.array([0.55, 0.65]), np.array([2.5, -3.5]),
         np.array([1.1, 2.1, 3.1, 4.1, 5.1, 6.1]), int(Phase.LEFT_SUPPORT),
     )  # fmt: skip
 
 
 def test_rows_hold_the_values_and_power_is_torque_times_velocity():
     recorder = Recorder(JOINTS, capacity_rows=5)
-    _row(recorder, 0.0)
-    _row(recorder, 0.001)
+    assert _row(recorder, 0.0) == 0
+    assert _row(recorder, 0.001) == 1
+    recorder.set_gear_torque(0, np.array([90.0, 9.0]))
     frame = recorder.to_dataframe()
     assert len(frame) == 2
     assert list(frame.columns) == log_columns(JOINTS)
@@ -54,6 +56,10 @@ def test_rows_hold_the_values_and_power_is_torque_times_velocity():
     assert (row["q_r_knee"], row["dq_l_knee"], row["tau_r_knee"]) == (0.6, 2.0, 10.0)
     # power = τ·q̇: 100·2 = 200 W and 10·(−3) = −30 W.
     assert (row["power_l_knee"], row["power_r_knee"]) == (200.0, -30.0)
+    assert (row["tau_stop_l_knee"], row["tau_stop_r_knee"]) == (0.0, -7.0)
+    # The gearbox torque is known one step later: filled for row 0, not yet for row 1.
+    assert (frame["tau_gear_l_knee"][0], frame["tau_gear_r_knee"][0]) == (90.0, 9.0)
+    assert np.isnan(row["tau_gear_l_knee"]) and np.isnan(row["tau_gear_r_knee"])
     assert (row["fz_left"], row["fz_right"]) == (800.0, 0.0)
     assert frame["contact_left"].dtype == bool and row["contact_left"] and not row["contact_right"]
     assert (row["q_ref_l_knee"], row["dq_ref_r_knee"]) == (0.55, -3.5)
@@ -66,6 +72,8 @@ def test_full_recorder_refuses_rows():
     _row(recorder, 0.0)
     with pytest.raises(SimulationError, match="full"):
         _row(recorder, 0.001)
+    with pytest.raises(SimulationError, match="row 1"):
+        recorder.set_gear_torque(1, np.zeros(2))
 
 
 def test_slip_is_foot_travel_between_touchdown_and_liftoff():

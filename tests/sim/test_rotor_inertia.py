@@ -8,6 +8,11 @@ import pytest
 
 from runpattern.errors import SimulationError
 from runpattern.sim.backend import RobotLoadSpec, SimSettings
+from runpattern.sim.controllers.base import Controller, JointReferences
+from runpattern.sim.controllers.gains import PDGain
+from runpattern.sim.controllers.paper import PaperPDController
+from runpattern.sim.fake_backend import FakeBackend
+from runpattern.sim.loop import InitialState, LoopOptions, simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
 from runpattern.sim.rotor_inertia import (
     GearedRotor,
@@ -107,3 +112,55 @@ def test_rotor_behind_an_x_axis_joint(tmp_path, pendulum_path, pendulum_inertia_
     measured, _ = _accelerations(path, (GearedRotor("hinge", GEAR_RATIO, ROTOR_KG_M2),), 100)
     expected = TORQUE_NM / (pendulum_inertia_kg_m2 + REFLECTED_KG_M2)
     np.testing.assert_allclose(measured, expected, rtol=0.01)
+
+
+class _ConstantTorque(Controller):
+    name = "constant"
+
+    def reset(self, references: JointReferences, dt_s: float) -> None:
+        pass
+
+    def torques(self, t, q, dq, base_state, contacts):
+        return np.array([TORQUE_NM])
+
+
+def _logged_torques(pendulum_path: Path, rotors: tuple[GearedRotor, ...]):
+    backend = PybulletBackend(SimSettings(gravity_m_s2=0.0))
+    try:
+        backend.load_robot(
+            RobotLoadSpec(pendulum_path, ("hinge",), "arm", "arm", fixed_base=True, rotors=rotors)
+        )
+        refs = JointReferences.constant(("hinge",), np.array([0.3]), (0, 0, 1), 0.2, 1e-3)
+        log = simulate(backend, _ConstantTorque(), refs).log
+    finally:
+        backend.close()
+    return log["tau_hinge"].to_numpy(), log["tau_gear_hinge"].to_numpy()
+
+
+def test_gearbox_torque_is_the_motor_torque_less_the_rotor_share(
+    pendulum_path, pendulum_inertia_kg_m2
+):
+    # Constant τ on link + rotor: q̈ = τ/(I_link + N²I_rotor), so the gearbox passes
+    # τ_gear = τ − N²I_rotor·q̈ = τ·I_link/(I_link + N²I_rotor) to the link, every row
+    # (the last one too), to 1e-6.
+    tau, tau_gear = _logged_torques(pendulum_path, (GearedRotor("hinge", GEAR_RATIO, ROTOR_KG_M2),))
+    np.testing.assert_array_equal(tau, TORQUE_NM)
+    expected = TORQUE_NM * pendulum_inertia_kg_m2 / (pendulum_inertia_kg_m2 + REFLECTED_KG_M2)
+    np.testing.assert_allclose(tau_gear, expected, rtol=1e-6)
+    # Without a rotor the gearbox carries the motor torque.
+    tau, tau_gear = _logged_torques(pendulum_path, ())
+    np.testing.assert_array_equal(tau_gear, tau)
+
+
+def test_gearbox_torque_on_the_fake_rotor_every_logged_row():
+    # Fake joint of 0.5 kg·m², 0.3 of it reflected rotor, under PD: τ_gear = τ·0.2/0.5
+    # on every row, whatever the logging rate (the acceleration is the step's).
+    backend = FakeBackend(inertia_kgm2=0.5, reflected_inertia_kgm2=0.3)
+    backend.load_robot(RobotLoadSpec(Path("fake.urdf"), ("j",), "l", "r"))
+    refs = JointReferences.constant(("j",), np.array([0.4]), (0, 0, 1), 0.1, 1e-3)
+    initial = InitialState((0, 0, 1), (0, 0, 0, 1), np.zeros(1), np.zeros(1))
+    log = simulate(
+        backend, PaperPDController({"j": PDGain(100.0, 2.0)}), refs, initial=initial,
+        options=LoopOptions(record_every=3),
+    ).log  # fmt: skip
+    np.testing.assert_allclose(log["tau_gear_j"], log["tau_j"] * 0.2 / 0.5, rtol=1e-9, atol=1e-12)
