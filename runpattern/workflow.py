@@ -42,6 +42,7 @@ from runpattern.sim.joint_roles import joint_roles, role_of_each_joint
 from runpattern.sim.loop import LoopOptions, ProgressCallback, SimulationResult, simulate
 from runpattern.sim.settings import RunSettings, SimulationSettings
 from runpattern.sim.snapshots import CameraSettings
+from runpattern.sim.summary import complete_runs, ground_contacts, rising_edges
 from runpattern.sim.zmp import ZmpReference, zmp_summary
 from runpattern.spec import GaitSpec, solve_gait
 
@@ -328,25 +329,18 @@ def target_reached_time_s(pattern: Pattern) -> float:
 
 
 def _flights_after(result: SimulationResult, t_s: float) -> list[float]:
-    """Durations in [s] of the complete measured flights (both feet off) after t_s."""
-    log = result.log
-    t = log["t"].to_numpy(float)
-    airborne = ~(log["contact_left"].to_numpy(bool) | log["contact_right"].to_numpy(bool))
-    change = np.diff(airborne.astype(int))
-    starts, ends = np.flatnonzero(change == 1) + 1, np.flatnonzero(change == -1) + 1
-    ends = ends[ends > starts[0]] if starts.size else ends
-    return [float(t[e] - t[s]) for s, e in zip(starts, ends, strict=False) if t[s] >= t_s]
+    """Durations in [s] of the complete flights (both feet off, from the forces) after t_s."""
+    t = result.log["t"].to_numpy(float)
+    left, right = ground_contacts(result.log)
+    return [float(t[e] - t[s]) for s, e in complete_runs(~(left | right)) if t[s] >= t_s]
 
 
 def _steps_after(result: SimulationResult, t_s: float) -> int:
-    log = result.log
-    after = log["t"].to_numpy(float) >= t_s
-    steps = 0
-    for side in SIDES:
-        contact = log[f"contact_{side.value}"].to_numpy(bool)
-        rises = np.flatnonzero(contact[1:] & ~contact[:-1]) + 1
-        steps += int(np.count_nonzero(after[rises]))
-    return steps
+    """Touchdowns (from the forces, as the summary's steps) at or after t_s."""
+    after = result.log["t"].to_numpy(float) >= t_s
+    return sum(
+        int(np.count_nonzero(after[rising_edges(foot)])) for foot in ground_contacts(result.log)
+    )
 
 
 def summary_document(plan: SimulationPlan, result: SimulationResult) -> dict[str, object]:

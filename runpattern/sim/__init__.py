@@ -6,8 +6,8 @@
 :func:`~runpattern.sim.loop.simulate` runs them and returns the log, the
 summary and snapshot frames; :mod:`runpattern.sim.settings` holds the plain
 parameters the spec layer maps its ``sim:`` section onto. Nothing here writes
-files (pybullet's loader gets a temporary URDF copy when rotors are modelled,
-removed right after loading).
+files (pybullet's loader gets a temporary URDF copy, without the actuated
+joints' position limits and with the rotor links, removed right after loading).
 """
 
 from .backend import (

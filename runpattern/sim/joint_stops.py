@@ -123,19 +123,19 @@ class JointStops:
 
     @classmethod
     def none(cls, n_joints: int) -> JointStops:
-        """No stop on any of n joints (every limit infinite)."""
+        """No stop on any of n joints: every limit infinite (unit gains, never reached)."""
         inf = np.full(n_joints, math.inf)
-        return cls(-inf, inf.copy(), np.zeros(n_joints), np.zeros(n_joints))
+        return cls(-inf, inf.copy(), np.ones(n_joints), np.ones(n_joints))
 
     def torques(self, q_rad: FloatArray, dq_rad_s: FloatArray) -> FloatArray:
         """Stop torque τ_stop (n,) in [N·m] at joint positions q [rad] and speeds q̇ [rad/s]."""
-        k, c = self.stiffness_Nm_rad, self.damping_Nms_rad
-        below = self.lower_rad - q_rad
-        above = q_rad - self.upper_rad
-        # Outside a limit the depth is positive; the stop pushes back, never pulls.
-        push_up = np.where(below > 0.0, np.maximum(k * below - c * dq_rad_s, 0.0), 0.0)
-        push_down = np.where(above > 0.0, np.maximum(k * above + c * dq_rad_s, 0.0), 0.0)
-        return push_up - push_down
+        lower = self.lower_rad
+        # Depth past the nearer limit (> 0 outside) and the direction the stop pushes.
+        depth = np.maximum(lower - q_rad, q_rad - self.upper_rad)
+        direction = np.where(q_rad < lower, 1.0, -1.0)
+        magnitude = self.stiffness_Nm_rad * depth - direction * self.damping_Nms_rad * dq_rad_s
+        # The stop pushes back, never pulls.
+        return np.where(depth > 0.0, direction * np.maximum(magnitude, 0.0), 0.0)
 
 
 def _joints_by_name(root: ET.Element, joint_names: Sequence[str]) -> list[ET.Element]:

@@ -32,9 +32,12 @@ weighed:
   (tests/sim/test_rotor_inertia.py).
 
 The joint torque is applied at the output joint, so the rotor is driven
-through the gear: what is logged as ``tau_<joint>`` is the actuator's output
-torque including what it spends accelerating its own rotor (N²·I_rotor·q̈);
-it equals the torque commanded.
+through the gear: what is logged as ``tau_<joint>`` is the motor torque
+referred to the joint, including what it spends accelerating its own rotor
+(N²·I_rotor·q̈); it equals the torque commanded. The gearbox output carries
+the rest, τ − N²·I_rotor·q̈ (:func:`gearbox_torque_Nm`, logged as
+``tau_gear_<joint>``): at an impact the rotor's deceleration goes through the
+gear teeth, and the gearbox torque exceeds the motor's.
 """
 
 from __future__ import annotations

@@ -45,7 +45,10 @@ __all__ = [
     "STRIDES_FOR_SPEED",
     "RunInfo",
     "RunSummary",
+    "complete_runs",
     "foot_on_ground",
+    "ground_contacts",
+    "rising_edges",
     "summarize",
 ]
 
@@ -218,6 +221,15 @@ def _log_period_s(time_s: FloatArray) -> float:
     return float(np.median(np.diff(time_s))) if time_s.size > 1 else 0.0
 
 
+def ground_contacts(log: pd.DataFrame) -> tuple[BoolArray, BoolArray]:
+    """(left, right) feet on the ground per row of a ``log.csv`` table (:func:`foot_on_ground`)."""
+    dt_log = _log_period_s(log["t"].to_numpy(dtype=float))
+    return (
+        foot_on_ground(log["fz_left"].to_numpy(dtype=float), dt_log),
+        foot_on_ground(log["fz_right"].to_numpy(dtype=float), dt_log),
+    )
+
+
 def summarize(log: pd.DataFrame, info: RunInfo) -> RunSummary:
     """Compute the run summary from a ``log.csv`` table and the run facts.
 
@@ -226,9 +238,7 @@ def summarize(log: pd.DataFrame, info: RunInfo) -> RunSummary:
         info: Fall, slips, mass, step and controller of the run.
     """
     t = log["t"].to_numpy(dtype=float)
-    dt_log = _log_period_s(t)
-    left = foot_on_ground(log["fz_left"].to_numpy(dtype=float), dt_log)
-    right = foot_on_ground(log["fz_right"].to_numpy(dtype=float), dt_log)
+    left, right = ground_contacts(log)
     touchdowns = np.sort(np.concatenate((rising_edges(left), rising_edges(right))))
     flights = complete_runs(~(left | right))
     supports = complete_runs(left) + complete_runs(right)
