@@ -8,8 +8,13 @@ value, and, where there is a finite set, the valid choices. Third-party errors
 
 from __future__ import annotations
 
+import reprlib
+
 __all__ = [
+    "MAX_VALUE_CHARS",
+    "ClusterError",
     "KinematicsError",
+    "OutputError",
     "ParameterError",
     "PatternError",
     "ReachError",
@@ -18,7 +23,25 @@ __all__ = [
     "RunpatternError",
     "SimulationError",
     "SpecError",
+    "bounded_repr",
 ]
+
+#: Longest text of a value an error message quotes, in [characters]; longer ones are cut.
+MAX_VALUE_CHARS = 120
+
+
+def bounded_repr(value: object, limit: int = MAX_VALUE_CHARS) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a message stays one short line).
+
+    A huge value (a YAML alias bomb, a pasted array) must not turn an error
+    message into hundreds of megabytes; the cut text says how long the whole was.
+    """
+    # reprlib never builds the whole text of a big container or string.
+    short = reprlib.Repr()
+    short.maxlevel, short.maxstring, short.maxother = 3, limit, limit
+    short.maxdict = short.maxlist = short.maxtuple = short.maxset = 8
+    text = " ".join(short.repr(value).split())  # one line
+    return text if len(text) <= limit else f"{text[:limit]}…"
 
 
 class RunpatternError(Exception):
@@ -37,7 +60,7 @@ class SpecError(RunpatternError):
         self.field = field
         self.value = value
         self.reason = reason
-        super().__init__(f"{field} = {value!r}: {reason}")
+        super().__init__(f"{field} = {bounded_repr(value)}: {reason}")
 
 
 class PatternError(RunpatternError):
@@ -62,7 +85,7 @@ class ParameterError(PatternError):
         self.parameter = parameter
         self.value = value
         self.reason = reason
-        super().__init__(f"{parameter} = {value!r}: {reason}")
+        super().__init__(f"{parameter} = {bounded_repr(value)}: {reason}")
 
     @property
     def parameters(self) -> tuple[str, ...]:
@@ -104,3 +127,12 @@ class SimulationError(RunpatternError):
 
 class ReportError(RunpatternError):
     """Run directories given to the report are missing, incompatible or refused."""
+
+
+class OutputError(RunpatternError):
+    """An output path cannot be written: a file where a folder belongs, no write
+    permission, a folder holding another kind of output, or another writer holding it."""
+
+
+class ClusterError(RunpatternError):
+    """A Dask cluster cannot be used: not installed, a malformed or unreachable scheduler."""

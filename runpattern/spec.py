@@ -1,8 +1,14 @@
 """The gait spec: a YAML file read with a safe loader and validated strictly.
 
 Every key is checked before any work: an unknown key, a wrong type, a
-non-positive time or length, a non-finite number each raise
-:class:`~runpattern.errors.SpecError` naming the key and the value. Cross-field
+non-positive time or length, a non-finite number, a number outside its bounds
+(the ``MIN_*``/``MAX_*`` constants below, each with its unit) each raise
+:class:`~runpattern.errors.SpecError` naming the key and the value. The memory
+the work will take is estimated from the spec before anything is allocated
+(:meth:`RunSpec.memory_estimate_bytes`) and refused above
+:data:`MEMORY_BUDGET_BYTES`. The file itself is bounded before it is parsed: at
+most :data:`MAX_SPEC_BYTES`, UTF-8, and YAML aliases limited so that an alias
+bomb is refused before it is expanded. Cross-field
 conditions (exactly one of speed_gain / step_eigenvalue, a stable gain, a
 reachable touchdown offset) are checked by the problem object the spec builds
 (:meth:`~runpattern.pattern.running.RunningProblem.check_constraints`).
@@ -42,7 +48,7 @@ from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .errors import ParameterError, SpecError
 from .pattern.footsteps import (
@@ -74,6 +80,7 @@ from .pattern.walking import (
 from .pattern.walking import DEFAULT_SWING_HEIGHT_M as DEFAULT_WALK_SWING_HEIGHT_M
 
 __all__ = [
+    "MEMORY_BUDGET_BYTES",
     "GainSpec",
     "GaitSpec",
     "RunGaitSpec",
@@ -96,6 +103,84 @@ __all__ = [
 #: Samples per second of a pattern when the spec gives none, in [Hz].
 DEFAULT_SAMPLE_RATE_HZ = 1.0 / DEFAULT_SAMPLE_PERIOD_S
 
+# ----------------------------------------------------------------------------- bounds
+# Every number a spec takes is bounded, physically or practically, so that no
+# value reaches the numerics where it would overflow, hang or exhaust memory.
+
+#: Gravity range in [m/s²] (the Moon's 1.6 to about 5 g).
+MIN_GRAVITY_M_S2 = 1.0
+MAX_GRAVITY_M_S2 = 50.0
+#: Largest desired speed in [m/s] (above any human sprint, 12.4 m/s).
+MAX_SPEED_M_S = 15.0
+#: Range of a support or flight time in [s].
+MIN_PHASE_TIME_S = 0.01
+MAX_PHASE_TIME_S = 2.0
+#: Range of a leg length or a CoM height in [m].
+MIN_LENGTH_M = 0.05
+MAX_LENGTH_M = 3.0
+#: Largest step width and swing-foot clearance in [m].
+MAX_STEP_WIDTH_M = 2.0
+MAX_SWING_HEIGHT_M = 1.0
+#: Largest magnitude of the speed gain k_ẋ in [m/(m/s)] and of a step eigenvalue λ [-].
+MAX_SPEED_GAIN_M_PER_M_S = 10.0
+MAX_ABS_STEP_EIGENVALUE = 10.0
+#: Largest magnitude of the arm swing gain k_arm of eq. 24 [-].
+MAX_ABS_ARM_SWING_GAIN = 5.0
+#: Largest number of steps of a ramp, a hold, or a walk [steps].
+MAX_STEPS = 1000
+#: Largest standstill time before the first step (and after a walk) in [s].
+MAX_START_TIME_S = 60.0
+#: Range of the pattern's sample rate in [Hz].
+MIN_SAMPLE_RATE_HZ = 10.0
+MAX_SAMPLE_RATE_HZ = 10_000.0
+#: Samples a run's support or flight must span at the pattern's sample rate [samples].
+MIN_SAMPLES_PER_RUN_PHASE = 4
+#: Range of a walking step period in [s].
+MIN_STEP_PERIOD_S = 0.1
+MAX_STEP_PERIOD_S = 5.0
+#: Longest preview horizon of the walk in [s].
+MAX_PREVIEW_WINDOW_S = 10.0
+#: Range of the preview controller's weights Qe [1/m²] and R [s⁶/m²].
+MIN_PREVIEW_WEIGHT = 1e-12
+MAX_PREVIEW_WEIGHT = 1e12
+#: Simulation step range in [s] (1 ms: the notes' finding; 10 µs: far finer than needed).
+MIN_SIM_DT_S = 1e-5
+#: Largest ground friction coefficient [-].
+MAX_FRICTION = 10.0
+#: Largest number of pybullet constraint-solver iterations per step.
+MAX_SOLVER_ITERATIONS = 1000
+#: Largest log rate in [Hz] (a row per step at the finest step is 1e5; nobody needs it).
+MAX_LOG_RATE_HZ = 10_000.0
+#: Longest simulated time in [s] (ten minutes; the stabilised run steps ~0.7× real time).
+MAX_SIM_DURATION_S = 600.0
+#: Most PNG frames and GIF frames of a run.
+MAX_SNAPSHOTS = 100
+MAX_GIF_FRAMES = 400
+#: Largest PD stiffness in [N·m/rad] and damping in [N·m·s/rad] (walking uses 2e5 / 2e3).
+MAX_KP_NM_RAD = 1e8
+MAX_KV_NMS_RAD = 1e6
+#: Largest CoP margin of the walking stabiliser in [m] (a sole is ~0.2 m long).
+MAX_COP_MARGIN_M = 0.1
+#: Longest swing-gain ramp of the stabilised controller in [s].
+MAX_GAIN_RAMP_S = 1.0
+#: Largest magnitude of the stabilised controller's arm-swing and speed scales [-].
+MAX_ABS_SCALE = 10.0
+
+# ----------------------------------------------------------------------------- memory
+#: Memory the work of one spec may take, in [bytes] (4 GiB; fixed, so a spec's verdict
+#: does not depend on the machine).
+MEMORY_BUDGET_BYTES = 4 * 2**30
+#: Columns counted per pattern sample: the pattern (~30), the whole-body joint
+#: references (~80 for a 30-joint robot) and their tables, rounded up.
+PATTERN_COLUMNS_ESTIMATE = 128
+#: Columns counted per log row (HRP1 logs 194).
+LOG_COLUMNS_ESTIMATE = 256
+#: Bytes counted per table cell: the float (8), a copy of the table (8) and its CSV
+#: text (~16 characters).
+BYTES_PER_CELL = 32
+#: Bytes of one snapshot kept in memory until written: 480 × 360 RGBA pixels.
+SNAPSHOT_BYTES = 480 * 360 * 4
+
 
 @contextlib.contextmanager
 def parameter_errors_as_spec_errors(keys: Mapping[str, str]) -> Iterator[None]:
@@ -111,7 +196,10 @@ def parameter_errors_as_spec_errors(keys: Mapping[str, str]) -> Iterator[None]:
         yield
     except ParameterError as error:
         key = "/".join(keys.get(name, name) for name in error.parameters)
-        raise SpecError(key, error.value, error.reason) from None
+        value = error.value
+        if error.parameters == ("sample_period_s",) and isinstance(value, float) and value > 0:
+            value = 1.0 / value  # the spec gives the rate [Hz], the problem the period [s]
+        raise SpecError(key, value, error.reason) from None
 
 
 class _StrictModel(BaseModel):
@@ -121,8 +209,8 @@ class _StrictModel(BaseModel):
 class GainSpec(_StrictModel):
     """PD gains of one joint role (eq. 23)."""
 
-    kp: float = Field(ge=0.0, description="stiffness [N·m/rad]")
-    kv: float = Field(ge=0.0, description="damping [N·m·s/rad]")
+    kp: float = Field(ge=0.0, le=MAX_KP_NM_RAD, description="stiffness [N·m/rad]")
+    kv: float = Field(ge=0.0, le=MAX_KV_NMS_RAD, description="damping [N·m·s/rad]")
 
 
 #: Largest simulation step the tool accepts, in [s] (1 ms: the notes' finding).
@@ -139,12 +227,21 @@ class StabilisedSpec(_StrictModel):
     yaw_feedback: bool = Field(True, description="include yaw in the trunk moment")
     swing_relative_to_pelvis: bool = Field(True, description="plan the swing on the pelvis")
     swing_velocity_matching: bool = Field(True, description="swing starts at the foot's velocity")
-    gain_ramp: float = Field(0.02, ge=0.0, description="swing gain ramp after liftoff [s]")
+    gain_ramp: float = Field(
+        0.02, ge=0.0, le=MAX_GAIN_RAMP_S, description="swing gain ramp after liftoff [s]"
+    )
     arm_swing: Literal["eq24", "hip_difference", "off"] = Field(
         "eq24", description="arm counter-swing law"
     )
-    arm_swing_scale: float = Field(1.5, description="factor on gait.arm_swing_gain (eq. 24)")
-    speed_scale: float = Field(1.06, gt=0.0, description="factor on the commanded speed")
+    arm_swing_scale: float = Field(
+        1.5,
+        ge=-MAX_ABS_SCALE,
+        le=MAX_ABS_SCALE,
+        description="factor on gait.arm_swing_gain (eq. 24)",
+    )
+    speed_scale: float = Field(
+        1.06, gt=0.0, le=MAX_ABS_SCALE, description="factor on the commanded speed"
+    )
 
     @field_validator("arm_swing", mode="before")
     @classmethod
@@ -162,15 +259,25 @@ class SimSpec(_StrictModel):
     stabilised: StabilisedSpec = Field(
         default_factory=StabilisedSpec, description="switches of the stabilised run controller"
     )
-    dt: float = Field(MAX_SIM_DT_S, gt=0.0, le=MAX_SIM_DT_S, description="step [s]")
-    friction: float = Field(1.0, gt=0.0, description="ground lateral friction coefficient")
-    solver_iterations: int = Field(50, ge=1, description="pybullet constraint iterations")
+    dt: float = Field(MAX_SIM_DT_S, ge=MIN_SIM_DT_S, le=MAX_SIM_DT_S, description="step [s]")
+    friction: float = Field(
+        1.0, gt=0.0, le=MAX_FRICTION, description="ground lateral friction coefficient"
+    )
+    solver_iterations: int = Field(
+        50, ge=1, le=MAX_SOLVER_ITERATIONS, description="pybullet constraint iterations"
+    )
     rotor_inertia: bool = Field(True, description="model gear_ratio² × rotor inertia")
     fall_tilt: float = Field(1.0, gt=0.0, lt=3.14159, description="trunk tilt that is a fall [rad]")
-    log_rate: float = Field(1000.0, gt=0.0, description="log rows per second [Hz]")
-    duration: float | None = Field(None, gt=0.0, description="[s]; default the pattern's")
-    snapshots: int = Field(8, ge=0, description="PNG frames spread over the run (Fig. 11)")
-    gif_frames: int = Field(40, ge=0, description="frames of the animated GIF")
+    log_rate: float = Field(
+        1000.0, gt=0.0, le=MAX_LOG_RATE_HZ, description="log rows per second [Hz]"
+    )
+    duration: float | None = Field(
+        None, gt=0.0, le=MAX_SIM_DURATION_S, description="[s]; default the pattern's"
+    )
+    snapshots: int = Field(
+        8, ge=0, le=MAX_SNAPSHOTS, description="PNG frames spread over the run (Fig. 11)"
+    )
+    gif_frames: int = Field(40, ge=0, le=MAX_GIF_FRAMES, description="frames of the animated GIF")
     gains: dict[str, GainSpec] = Field(
         default_factory=dict, description="PD gains by joint role, over the built-in ones"
     )
@@ -183,20 +290,28 @@ class SimSpec(_StrictModel):
     # Walking stabiliser (controller: stabilised on a walk spec; runpattern.sim.controllers
     # .walk_stabiliser): CoP bound and damping on the stance ankles, trunk attitude on the hips.
     walk_cop_margin: float = Field(
-        0.02, ge=0.0, description="stabilised walk: CoP kept this far inside the sole [m]"
+        0.02,
+        ge=0.0,
+        le=MAX_COP_MARGIN_M,
+        description="stabilised walk: CoP kept this far inside the sole [m]",
     )
     walk_attitude_kp: float = Field(
         5.0e3,
         ge=0.0,
+        le=MAX_KP_NM_RAD,
         description="stabilised walk: trunk attitude stiffness, stance hips [N·m/rad]",
     )
     walk_attitude_kv: float = Field(
         500.0,
         ge=0.0,
+        le=MAX_KV_NMS_RAD,
         description="stabilised walk: trunk attitude damping, stance hips [N·m·s/rad]",
     )
     walk_ankle_kv: float = Field(
-        1.0e3, ge=0.0, description="stabilised walk: extra stance-ankle damping [N·m·s/rad]"
+        1.0e3,
+        ge=0.0,
+        le=MAX_KV_NMS_RAD,
+        description="stabilised walk: extra stance-ankle damping [N·m·s/rad]",
     )
 
 
@@ -204,37 +319,70 @@ class RunGaitSpec(_StrictModel):
     """``gait:`` section of a running spec (keys are the YAML contract)."""
 
     kind: Literal["run"] = "run"
-    speed: float = Field(ge=0.0, description="desired running speed ẋ_d [m/s]")
-    support_time: float = Field(gt=0.0, description="T_support [s]")
-    flight_time: float = Field(gt=0.0, description="T_flight [s]")
-    leg_length: float = Field(gt=0.0, description="neutral leg length l0 [m]")
-    speed_gain: float | None = Field(None, description="k_ẋ [m/(m/s)]")
-    step_eigenvalue: float | None = Field(None, description="desired λ of eq. 22")
-    arm_swing_gain: float = Field(DEFAULT_ARM_SWING_GAIN, description="k_arm of eq. 24")
+    speed: float = Field(ge=0.0, le=MAX_SPEED_M_S, description="desired running speed ẋ_d [m/s]")
+    support_time: float = Field(
+        ge=MIN_PHASE_TIME_S, le=MAX_PHASE_TIME_S, description="T_support [s]"
+    )
+    flight_time: float = Field(ge=MIN_PHASE_TIME_S, le=MAX_PHASE_TIME_S, description="T_flight [s]")
+    leg_length: float = Field(
+        ge=MIN_LENGTH_M, le=MAX_LENGTH_M, description="neutral leg length l0 [m]"
+    )
+    speed_gain: float | None = Field(
+        None,
+        ge=-MAX_SPEED_GAIN_M_PER_M_S,
+        le=MAX_SPEED_GAIN_M_PER_M_S,
+        description="k_ẋ [m/(m/s)]",
+    )
+    step_eigenvalue: float | None = Field(
+        None,
+        ge=-MAX_ABS_STEP_EIGENVALUE,
+        le=MAX_ABS_STEP_EIGENVALUE,
+        description="desired λ of eq. 22",
+    )
+    arm_swing_gain: float = Field(
+        DEFAULT_ARM_SWING_GAIN,
+        ge=-MAX_ABS_ARM_SWING_GAIN,
+        le=MAX_ABS_ARM_SWING_GAIN,
+        description="k_arm of eq. 24",
+    )
     foot_placement: Literal["raibert", "neutral"] = Field(
         "raibert", description="neutral-point term of eq. 14: T_support/2 or the exact one"
     )
     step_width: float = Field(
-        DEFAULT_STEP_WIDTH_M, gt=0.0, description="lateral distance between the feet [m]"
+        DEFAULT_STEP_WIDTH_M,
+        gt=0.0,
+        le=MAX_STEP_WIDTH_M,
+        description="lateral distance between the feet [m]",
     )
     lateral_step_eigenvalue: float = Field(
         DEFAULT_LATERAL_STEP_EIGENVALUE, gt=-1.0, lt=1.0, description="λ_y"
     )
     swing_height: float = Field(
-        DEFAULT_SWING_HEIGHT_M, gt=0.0, description="swing-foot clearance [m]"
+        DEFAULT_SWING_HEIGHT_M,
+        gt=0.0,
+        le=MAX_SWING_HEIGHT_M,
+        description="swing-foot clearance [m]",
     )
 
 
 class RunPatternSpec(_StrictModel):
     """``pattern:`` section of a running spec: timing and sampling."""
 
-    ramp_steps: int = Field(DEFAULT_RAMP_STEPS, ge=1, description="steps from standstill to ẋ_d")
-    hold_steps: int = Field(DEFAULT_HOLD_STEPS, ge=1, description="steps held at ẋ_d")
+    ramp_steps: int = Field(
+        DEFAULT_RAMP_STEPS, ge=1, le=MAX_STEPS, description="steps from standstill to ẋ_d"
+    )
+    hold_steps: int = Field(DEFAULT_HOLD_STEPS, ge=1, le=MAX_STEPS, description="steps held at ẋ_d")
     start_time: float = Field(
-        DEFAULT_START_TIME_S, gt=0.0, description="standstill-to-first-support time [s]"
+        DEFAULT_START_TIME_S,
+        gt=0.0,
+        le=MAX_START_TIME_S,
+        description="standstill-to-first-support time [s]",
     )
     sample_rate: float = Field(
-        DEFAULT_SAMPLE_RATE_HZ, gt=0.0, description="samples per second [Hz]"
+        DEFAULT_SAMPLE_RATE_HZ,
+        ge=MIN_SAMPLE_RATE_HZ,
+        le=MAX_SAMPLE_RATE_HZ,
+        description="samples per second [Hz]",
     )
 
 
@@ -243,7 +391,9 @@ class RunSpec(_StrictModel):
 
     sim: SimSpec = SimSpec()
     robot: str | None = Field(None, description="robot.yaml, relative to the spec's folder")
-    gravity: float = Field(DEFAULT_GRAVITY_M_S2, gt=0.0, description="[m/s^2]")
+    gravity: float = Field(
+        DEFAULT_GRAVITY_M_S2, ge=MIN_GRAVITY_M_S2, le=MAX_GRAVITY_M_S2, description="[m/s^2]"
+    )
     gait: RunGaitSpec
     pattern: RunPatternSpec = RunPatternSpec()
 
@@ -271,6 +421,34 @@ class RunSpec(_StrictModel):
     def kind(self) -> str:
         """Gait kind, ``run``."""
         return self.gait.kind
+
+    @model_validator(mode="after")
+    def _phases_sampled_and_memory_bounded(self) -> RunSpec:
+        """Each support and flight spans enough samples; the work fits the memory budget."""
+        rate_hz = self.pattern.sample_rate
+        for key, time_s in (
+            ("gait.support_time", self.gait.support_time),
+            ("gait.flight_time", self.gait.flight_time),
+        ):
+            if time_s * rate_hz < MIN_SAMPLES_PER_RUN_PHASE:
+                raise SpecError(
+                    key,
+                    time_s,
+                    f"spans under {MIN_SAMPLES_PER_RUN_PHASE} samples at pattern.sample_rate = "
+                    f"{rate_hz:g} Hz (needs ≥ {MIN_SAMPLES_PER_RUN_PHASE / rate_hz:g} s)",
+                )
+        check_memory(self)
+        return self
+
+    def pattern_duration_estimate_s(self) -> float:
+        """An upper estimate of the pattern's length in [s], computed without solving it.
+
+        The standstill, then one support and one flight per ramp and hold step,
+        plus two for the first and the last.
+        """
+        g, pat = self.gait, self.pattern
+        steps = pat.ramp_steps + pat.hold_steps + 2
+        return pat.start_time + steps * (g.support_time + g.flight_time)
 
     def check(self, height_offset_m: float = 0.0) -> None:
         """Check the cross-field conditions (gain choice, stability, reach) before any work.
@@ -324,42 +502,79 @@ class WalkGaitSpec(_StrictModel):
     """``gait:`` section of a walking spec (ZMP preview control, Kajita et al. 2003)."""
 
     kind: Literal["walk"]
-    speed: float = Field(DEFAULT_SPEED_M_S, ge=0.0, description="walking speed [m/s]")
+    speed: float = Field(
+        DEFAULT_SPEED_M_S, ge=0.0, le=MAX_SPEED_M_S, description="walking speed [m/s]"
+    )
     step_period: float = Field(
-        DEFAULT_STEP_PERIOD_S, gt=0.0, description="one step, double + single support [s]"
+        DEFAULT_STEP_PERIOD_S,
+        ge=MIN_STEP_PERIOD_S,
+        le=MAX_STEP_PERIOD_S,
+        description="one step, double + single support [s]",
     )
     double_support_ratio: float = Field(
         DEFAULT_DOUBLE_SUPPORT_RATIO, gt=0.0, lt=1.0, description="share of a step"
     )
     step_width: float = Field(
-        DEFAULT_STEP_WIDTH_M, gt=0.0, description="lateral distance between the feet [m]"
+        DEFAULT_STEP_WIDTH_M,
+        gt=0.0,
+        le=MAX_STEP_WIDTH_M,
+        description="lateral distance between the feet [m]",
     )
     swing_height: float = Field(
-        DEFAULT_WALK_SWING_HEIGHT_M, gt=0.0, description="swing-foot clearance [m]"
+        DEFAULT_WALK_SWING_HEIGHT_M,
+        gt=0.0,
+        le=MAX_SWING_HEIGHT_M,
+        description="swing-foot clearance [m]",
     )
     # The reproduction's baseline walk: 24 steps (the library's own default is shorter).
-    steps: int = Field(24, ge=2, description="number of steps, first and last half steps included")
-    com_height: float = Field(gt=0.0, description="cart-table height = whole-body CoM height [m]")
-    arm_swing_gain: float = Field(DEFAULT_ARM_SWING_GAIN, description="k_arm of eq. 24")
+    steps: int = Field(
+        24, ge=2, le=MAX_STEPS, description="number of steps, first and last half steps included"
+    )
+    com_height: float = Field(
+        ge=MIN_LENGTH_M,
+        le=MAX_LENGTH_M,
+        description="cart-table height = whole-body CoM height [m]",
+    )
+    arm_swing_gain: float = Field(
+        DEFAULT_ARM_SWING_GAIN,
+        ge=-MAX_ABS_ARM_SWING_GAIN,
+        le=MAX_ABS_ARM_SWING_GAIN,
+        description="k_arm of eq. 24",
+    )
 
 
 class PreviewSpec(_StrictModel):
     """``preview:`` section of a walking spec."""
 
-    window: float = Field(DEFAULT_PREVIEW_WINDOW_S, gt=0.0, description="preview horizon [s]")
-    weight_zmp_error: float = Field(DEFAULT_WEIGHT_ZMP_ERROR, gt=0.0, description="Qe [1/m^2]")
-    weight_jerk: float = Field(DEFAULT_WEIGHT_JERK, gt=0.0, description="R [s^6/m^2]")
+    window: float = Field(
+        DEFAULT_PREVIEW_WINDOW_S, gt=0.0, le=MAX_PREVIEW_WINDOW_S, description="preview horizon [s]"
+    )
+    weight_zmp_error: float = Field(
+        DEFAULT_WEIGHT_ZMP_ERROR,
+        ge=MIN_PREVIEW_WEIGHT,
+        le=MAX_PREVIEW_WEIGHT,
+        description="Qe [1/m^2]",
+    )
+    weight_jerk: float = Field(
+        DEFAULT_WEIGHT_JERK, ge=MIN_PREVIEW_WEIGHT, le=MAX_PREVIEW_WEIGHT, description="R [s^6/m^2]"
+    )
 
 
 class WalkPatternSpec(_StrictModel):
     """``pattern:`` section of a walking spec."""
 
     start_time: float = Field(
-        DEFAULT_STAND_TIME_S, gt=0.0, description="standing before and after [s]"
+        DEFAULT_STAND_TIME_S,
+        gt=0.0,
+        le=MAX_START_TIME_S,
+        description="standing before and after [s]",
     )
     # Finer than the library's 5 ms: the simulation steps at 1 ms on the pattern's grid.
     sample_rate: float = Field(
-        DEFAULT_SAMPLE_RATE_HZ, gt=0.0, description="samples per second [Hz]"
+        DEFAULT_SAMPLE_RATE_HZ,
+        ge=MIN_SAMPLE_RATE_HZ,
+        le=MAX_SAMPLE_RATE_HZ,
+        description="samples per second [Hz]",
     )
 
 
@@ -368,7 +583,9 @@ class WalkSpec(_StrictModel):
 
     sim: SimSpec = SimSpec()
     robot: str | None = Field(None, description="robot.yaml, relative to the spec's folder")
-    gravity: float = Field(DEFAULT_GRAVITY_M_S2, gt=0.0, description="[m/s^2]")
+    gravity: float = Field(
+        DEFAULT_GRAVITY_M_S2, ge=MIN_GRAVITY_M_S2, le=MAX_GRAVITY_M_S2, description="[m/s^2]"
+    )
     gait: WalkGaitSpec
     preview: PreviewSpec = PreviewSpec()
     pattern: WalkPatternSpec = WalkPatternSpec()
@@ -396,6 +613,16 @@ class WalkSpec(_StrictModel):
     def kind(self) -> str:
         """Gait kind, ``walk``."""
         return self.gait.kind
+
+    @model_validator(mode="after")
+    def _memory_bounded(self) -> WalkSpec:
+        """The work fits the memory budget."""
+        check_memory(self)
+        return self
+
+    def pattern_duration_estimate_s(self) -> float:
+        """An upper estimate of the pattern's length in [s]: standing, the steps, standing."""
+        return 2.0 * self.pattern.start_time + (self.gait.steps + 1) * self.gait.step_period
 
     def check(self, height_offset_m: float = 0.0) -> None:
         """Check every walking parameter before any work.
@@ -453,6 +680,57 @@ class WalkSpec(_StrictModel):
         return params
 
 
+def memory_estimate_bytes(spec: RunSpec | WalkSpec) -> dict[str, tuple[float, str]]:
+    """The memory the spec's work will take, estimated before any of it is allocated.
+
+    Returns:
+        Spec key to blame → (estimate in [bytes], how it was counted), for the
+        pattern (``pattern.sample_rate``: samples × PATTERN_COLUMNS_ESTIMATE ×
+        BYTES_PER_CELL) and the simulation's log and snapshots (``sim.duration``:
+        rows × LOG_COLUMNS_ESTIMATE × BYTES_PER_CELL + frames × SNAPSHOT_BYTES).
+    """
+    pattern_s = spec.pattern_duration_estimate_s()
+    samples = pattern_s * spec.pattern.sample_rate
+    sim = spec.sim
+    sim_s = sim.duration if sim.duration is not None else pattern_s
+    # One row every round(1/(log_rate·dt)) steps, at least every step.
+    rows = sim_s / (sim.dt * max(1, round(1.0 / (sim.log_rate * sim.dt))))
+    frames = sim.snapshots + sim.gif_frames
+    return {
+        "pattern.sample_rate": (
+            samples * PATTERN_COLUMNS_ESTIMATE * BYTES_PER_CELL,
+            f"{samples:.3g} samples ({pattern_s:.4g} s at {spec.pattern.sample_rate:g} Hz) × "
+            f"{PATTERN_COLUMNS_ESTIMATE} columns × {BYTES_PER_CELL} B",
+        ),
+        "sim.duration": (
+            rows * LOG_COLUMNS_ESTIMATE * BYTES_PER_CELL + frames * SNAPSHOT_BYTES,
+            f"a log of {rows:.3g} rows ({sim_s:.4g} s at sim.log_rate = {sim.log_rate:g} Hz) × "
+            f"{LOG_COLUMNS_ESTIMATE} columns × {BYTES_PER_CELL} B + {frames} snapshots",
+        ),
+    }
+
+
+def check_memory(spec: RunSpec | WalkSpec) -> None:
+    """Refuse a spec whose work would exceed :data:`MEMORY_BUDGET_BYTES`.
+
+    Raises:
+        SpecError: Naming the key to change, its value and the estimate.
+    """
+    for key, (estimate, counted) in memory_estimate_bytes(spec).items():
+        if estimate > MEMORY_BUDGET_BYTES:
+            section, name = key.split(".")
+            value = getattr(getattr(spec, section), name)
+            if value is None:
+                value = f"{spec.pattern_duration_estimate_s():.4g} s (the pattern's)"
+            raise SpecError(
+                key,
+                value,
+                f"would take about {estimate / 2**30:.3g} GiB ({counted}), over the memory "
+                f"budget of {MEMORY_BUDGET_BYTES / 2**30:g} GiB; shorten the pattern or lower "
+                "the rate",
+            )
+
+
 #: Spec models by ``gait.kind``.
 SPEC_KINDS: dict[str, type[RunSpec] | type[WalkSpec]] = {"run": RunSpec, "walk": WalkSpec}
 
@@ -472,6 +750,14 @@ def solve_gait(spec: GaitSpec, height_offset_m: float = 0.0) -> GaitSolution:
             naming the spec key and the value.
     """
     return spec.solve_gait(height_offset_m)
+
+
+#: Largest spec file, in [bytes] (the shipped specs are under 2 kB).
+MAX_SPEC_BYTES = 1 << 20
+#: Most YAML aliases (``*name``) a spec may use.
+MAX_SPEC_ALIASES = 64
+#: Most YAML nodes a spec may hold once its aliases are expanded.
+MAX_SPEC_NODES = 10_000
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -577,22 +863,99 @@ def _require_mapping(document: object) -> dict[str, Any]:
     return document
 
 
+def _expanded_nodes(root: yaml.Node, path: Path) -> int:
+    """Nodes of a composed YAML document once its aliases are expanded, counted unexpanded.
+
+    A composed document shares an aliased node instead of copying it, so this
+    count (memoised per node) costs the document's size, while expanding an
+    alias bomb would cost its exponential expansion.
+
+    Raises:
+        SpecError: The count passes MAX_SPEC_NODES.
+    """
+    sizes: dict[int, int] = {}
+    open_nodes: set[int] = set()
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while stack:
+        node, children_done = stack.pop()
+        if id(node) in sizes:
+            continue
+        children: list[yaml.Node] = []
+        if isinstance(node, yaml.SequenceNode):
+            children = list(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            children = [part for pair in node.value for part in pair]
+        if not children_done:
+            if id(node) in open_nodes:
+                raise SpecError("<spec>", str(path), "a YAML alias refers to itself; refused")
+            open_nodes.add(id(node))
+            stack.append((node, True))
+            stack.extend((child, False) for child in children if id(child) not in sizes)
+            continue
+        sizes[id(node)] = 1 + sum(sizes.get(id(child), 1) for child in children)
+        if sizes[id(node)] > MAX_SPEC_NODES:
+            raise SpecError(
+                "<spec>",
+                str(path),
+                f"expands to over {MAX_SPEC_NODES} YAML nodes (aliases of aliases?); refused",
+            )
+    return sizes[id(root)]
+
+
+def _yaml_error(error: yaml.YAMLError, path: Path) -> SpecError:
+    mark = getattr(error, "problem_mark", None)
+    where = f"line {mark.line + 1}" if mark is not None else "unknown line"
+    problem = getattr(error, "problem", None)
+    return SpecError(
+        "<spec>", str(path), f"not valid YAML ({where}{': ' + problem if problem else ''})"
+    )
+
+
 def read_spec_document(path: Path) -> dict[str, Any]:
     """Read a spec file as a plain YAML mapping (safe loader, duplicate keys refused).
 
+    The file is bounded before it is parsed (at most MAX_SPEC_BYTES, UTF-8), and
+    the YAML is composed, its aliases counted (at most MAX_SPEC_ALIASES) and its
+    expanded size measured (at most MAX_SPEC_NODES) before any value is built.
+
     Raises:
-        SpecError: If the file is missing, is not valid YAML, or is not a mapping.
+        SpecError: If the file is missing, too big, not UTF-8, not valid YAML,
+            an alias bomb, or not a mapping.
     """
     try:
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as handle:
+            raw = handle.read(MAX_SPEC_BYTES + 1)
     except OSError as error:
         raise SpecError("<spec>", str(path), f"cannot read the file: {error.strerror}") from None
+    if len(raw) > MAX_SPEC_BYTES:
+        raise SpecError("<spec>", str(path), f"larger than {MAX_SPEC_BYTES} bytes; not a spec")
     try:
-        document = yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader subclass
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise SpecError(
+            "<spec>",
+            str(path),
+            f"not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})",
+        ) from None
+    loader = _UniqueKeyLoader(text)  # a SafeLoader subclass
+    try:
+        aliases = sum(isinstance(event, yaml.AliasEvent) for event in yaml.parse(text))
+        if aliases > MAX_SPEC_ALIASES:
+            raise SpecError(
+                "<spec>",
+                str(path),
+                f"{aliases} YAML aliases; at most {MAX_SPEC_ALIASES} are accepted",
+            )
+        node = loader.get_single_node()
+        if node is None:
+            document: object = None
+        else:
+            _expanded_nodes(node, path)
+            document = loader.construct_document(node)
     except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark is not None else "unknown line"
-        raise SpecError("<spec>", str(path), f"not valid YAML ({where})") from None
+        raise _yaml_error(error, path) from None
+    finally:
+        loader.dispose()
     return _require_mapping(document)
 
 

@@ -15,6 +15,8 @@ import contextlib
 import copy
 import itertools
 import math
+import re
+import socket
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,10 +24,13 @@ from typing import Any
 
 import pandas as pd
 
-from .errors import RunpatternError, SpecError
+from .errors import ClusterError, RunpatternError, SpecError
 from .spec import GaitSpec, parse_spec, read_spec_document, read_spec_scalar, with_overrides
 
 __all__ = [
+    "MAX_LOCAL_WORKERS",
+    "MAX_SWEEP_CASES",
+    "SCHEDULER_CONNECT_TIMEOUT_S",
     "SWEEP_FLOAT_FORMAT",
     "CaseFunction",
     "Mapper",
@@ -34,6 +39,7 @@ __all__ = [
     "SweepProgress",
     "case_mapper",
     "check_cases",
+    "check_executor",
     "expand_grid",
     "import_dask_distributed",
     "parse_value",
@@ -48,6 +54,19 @@ __all__ = [
 
 #: Float format of sweep.csv: 6 significant digits.
 SWEEP_FLOAT_FORMAT = "%.6g"
+
+#: How long to wait for a Dask scheduler to answer, in [s].
+SCHEDULER_CONNECT_TIMEOUT_S = 5.0
+#: Most cases of one sweep's grid (each is validated before any work).
+MAX_SWEEP_CASES = 10_000
+#: Most local Dask worker processes a sweep starts.
+MAX_LOCAL_WORKERS = 256
+#: A Dask scheduler address: PROTOCOL://HOST:PORT.
+_SCHEDULER_ADDRESS = re.compile(
+    r"^(?P<protocol>tcp|tls)://(?P<host>[^\s:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d{1,5})$"
+)
+#: Install hint for the optional Dask dependency.
+CLUSTER_INSTALL_HINT = "pip install 'runpattern[cluster]'"
 
 #: Summary fields a simulated case reports.
 SIM_FIELDS = (
@@ -216,10 +235,62 @@ def import_dask_distributed() -> Any:
     try:
         import dask.distributed as distributed
     except ImportError:
-        raise RunpatternError(
-            "sweeps on Dask need dask.distributed: pip install 'runpattern[cluster]'"
+        raise ClusterError(
+            f"--workers/--scheduler: sweeps on Dask need dask.distributed: {CLUSTER_INSTALL_HINT}"
         ) from None
     return distributed
+
+
+def _scheduler_host_port(scheduler: str) -> tuple[str, int]:
+    """(host, port) of a ``tcp://HOST:PORT`` address.
+
+    Raises:
+        ClusterError: The address is malformed.
+    """
+    match = _SCHEDULER_ADDRESS.match(scheduler.strip())
+    port = int(match["port"]) if match else 0
+    if match is None or not 0 < port < 65536:
+        raise ClusterError(
+            f"--scheduler = {scheduler!r}: not a scheduler address; expected tcp://HOST:PORT, "
+            "e.g. tcp://10.0.0.5:8786"
+        )
+    return match["host"].strip("[]"), port
+
+
+def check_executor(scheduler: str | None, workers: int | None) -> None:
+    """Check the executor options before any work: workers, the address, Dask, the scheduler.
+
+    A scheduler must answer a TCP connection within SCHEDULER_CONNECT_TIMEOUT_S.
+
+    Args:
+        scheduler: ``--scheduler`` (tcp://HOST:PORT) or None.
+        workers: ``--workers`` (local processes, ≥ 1) or None.
+
+    Raises:
+        ClusterError: Both given, a worker count out of range, a malformed or
+            silent address, or dask.distributed not installed (with the install hint).
+    """
+    if scheduler is not None and workers is not None:
+        raise ClusterError("--scheduler and --workers: give one (a cluster has its own workers)")
+    if workers is not None and not 1 <= workers <= MAX_LOCAL_WORKERS:
+        raise ClusterError(
+            f"--workers = {workers}: must be 1 to {MAX_LOCAL_WORKERS} "
+            "(leave it out for a serial sweep)"
+        )
+    if scheduler is None and workers is None:
+        return
+    host_port = _scheduler_host_port(scheduler) if scheduler is not None else None
+    import_dask_distributed()
+    if host_port is not None:
+        try:
+            with socket.create_connection(host_port, timeout=SCHEDULER_CONNECT_TIMEOUT_S):
+                pass
+        except OSError as error:
+            reason = "no answer" if isinstance(error, TimeoutError) else error.strerror or error
+            raise ClusterError(
+                f"--scheduler = {scheduler!r}: no Dask scheduler reachable within "
+                f"{SCHEDULER_CONNECT_TIMEOUT_S:g} s ({reason})"
+            ) from None
 
 
 def serial_map(function: CaseFunction, cases: Sequence[SweepCase]) -> list[dict[str, object]]:
@@ -250,7 +321,7 @@ def _no_progress(done: float, total: float) -> None:
 
 def case_mapper(
     scheduler: str | None = None,
-    workers: int = 0,
+    workers: int | None = None,
     progress: SweepProgress = _no_progress,
 ) -> Mapper:
     """Serial map in this process, or Dask: a remote scheduler or a local cluster.
@@ -260,10 +331,10 @@ def case_mapper(
 
     Args:
         scheduler: Address of a Dask scheduler (``tcp://host:8786``), or None.
-        workers: Local Dask worker processes when no scheduler is given; 0: no Dask.
+        workers: Local Dask worker processes when no scheduler is given; None (or 0): no Dask.
         progress: Called with (cases done, cases in all) as cases finish.
     """
-    if scheduler is None and workers == 0:
+    if scheduler is None and not workers:
 
         def serial(function: CaseFunction, cases: Sequence[SweepCase]) -> list[dict[str, object]]:
             rows = []
@@ -278,7 +349,14 @@ def case_mapper(
         distributed = import_dask_distributed()
         with contextlib.ExitStack() as stack:
             if scheduler is not None:
-                client = stack.enter_context(distributed.Client(scheduler))
+                try:
+                    client = distributed.Client(scheduler, timeout=SCHEDULER_CONNECT_TIMEOUT_S)
+                except (OSError, TimeoutError) as error:
+                    raise ClusterError(
+                        f"--scheduler = {scheduler!r}: no Dask scheduler answered within "
+                        f"{SCHEDULER_CONNECT_TIMEOUT_S:g} s ({error})"
+                    ) from None
+                stack.enter_context(client)
             else:
                 cluster = stack.enter_context(
                     distributed.LocalCluster(n_workers=workers, threads_per_worker=1)
@@ -314,7 +392,13 @@ def plan_sweep(spec_path: Path, varies: Sequence[str]) -> SweepPlan:
         SpecError: The spec, a ``--vary`` text or a case is bad (naming the case).
     """
     document = read_spec_document(spec_path)
-    cases = expand_grid([parse_vary(text) for text in varies])
+    grid = [parse_vary(text) for text in varies]
+    count = math.prod(len(values) for _, values in grid)
+    if count > MAX_SWEEP_CASES:
+        raise SpecError(
+            "--vary", " ".join(varies), f"{count} cases; at most {MAX_SWEEP_CASES} per sweep"
+        )
+    cases = expand_grid(grid)
     check_cases(document, cases)
     return SweepPlan(document, tuple(cases), spec_path)
 
@@ -323,7 +407,7 @@ def run_sweep(
     plan: SweepPlan,
     simulate: bool,
     scheduler: str | None = None,
-    workers: int = 0,
+    workers: int | None = None,
     progress: SweepProgress = _no_progress,
 ) -> list[dict[str, object]]:
     """Every case's row, in case order: serially, on a local Dask cluster or a scheduler.
@@ -332,9 +416,13 @@ def run_sweep(
         plan: From :func:`plan_sweep`.
         simulate: Also simulate each case (its spec must name a robot).
         scheduler: Dask scheduler address, or None.
-        workers: Local Dask worker processes when no scheduler is given; 0: serial.
+        workers: Local Dask worker processes when no scheduler is given; None: serial.
         progress: Called with (cases done, cases in all).
+
+    Raises:
+        ClusterError: The executor options are bad (:func:`check_executor`).
     """
+    check_executor(scheduler, workers)
     mapper = case_mapper(scheduler, workers, progress)
     return sweep_rows(plan.document, plan.cases, plan.spec_path, simulate, mapper)
 

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from ..errors import ReportError
+from ..errors import ReportError, bounded_repr
 from ..side import SIDES, Side
 
 __all__ = [
@@ -27,6 +27,8 @@ __all__ = [
     "GAITS",
     "JOINT_COLUMN_PREFIXES",
     "JOINT_SIDES",
+    "LOG_ROWS_KEY",
+    "NUMERIC_SUMMARY_KEYS",
     "PHASE_LABELS",
     "REQUIRED_LOG_COLUMNS",
     "REQUIRED_SUMMARY_KEYS",
@@ -68,6 +70,25 @@ REQUIRED_SUMMARY_KEYS = (
     "joint_roles",
 )
 """Summary keys the analysis and the report read."""
+
+NUMERIC_SUMMARY_KEYS = (
+    "robot_mass_kg",
+    "dt_s",
+    "mean_speed_m_s",
+    "planned_speed_m_s",
+    "target_reached_time_s",
+    "fall_time_s",
+)
+"""Summary keys that hold a number or null (NaN written by JSON as null)."""
+
+LOG_ROWS_KEY = "log_rows"
+"""Summary key giving the number of rows of log.csv (written with the log)."""
+
+STEPS_KEY = "steps"
+"""Summary key counting the touchdowns of the run, the contact rises of its log."""
+
+_LOG_CONTACT_COLUMNS = ("contact_left", "contact_right")
+_OPTIONAL_NUMERIC_LOG_COLUMNS = ("base_z", "base_z_ref", "target_speed", *_LOG_CONTACT_COLUMNS)
 
 _SIDE_PREFIXES = {
     "l_": Side.LEFT.value,
@@ -133,6 +154,7 @@ class RunData:
         _check_summary(summary, name)
         joints = _parse_joint_roles(summary["joint_roles"], name)
         _check_log(log, joints, name)
+        _check_log_matches_summary(log, summary, name)
         frozen_summary = types.MappingProxyType(dict(summary))
         return cls(name=name, log=log.reset_index(drop=True), summary=frozen_summary, joints=joints)
 
@@ -195,20 +217,40 @@ def _optional_float(value: object) -> float | None:
 
 def _check_summary(summary: Mapping[str, Any], name: str) -> None:
     """Raise when a summary key the analysis reads is missing or out of range."""
+    if not isinstance(summary, Mapping):
+        raise ReportError(f"{name} summary.json holds {type(summary).__name__}, not a JSON object")
     missing = [key for key in REQUIRED_SUMMARY_KEYS if key not in summary]
     if missing:
         raise ReportError(f"{name} summary.json lacks the key(s) {', '.join(missing)}")
+    if not isinstance(summary["fell"], bool):
+        raise ReportError(
+            f"{name} summary.json: fell = {bounded_repr(summary['fell'])} must be true or false"
+        )
+    for key in NUMERIC_SUMMARY_KEYS:
+        value = summary.get(key)
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
+            raise ReportError(
+                f"{name} summary.json: {key} = {bounded_repr(value)} is not a number or null"
+            )
+    for key in (LOG_ROWS_KEY, STEPS_KEY):
+        value = summary.get(key)
+        if value is not None and (
+            isinstance(value, bool) or not isinstance(value, int) or value < 0
+        ):
+            raise ReportError(f"{name} summary.json: {key} = {bounded_repr(value)} is not a count")
     if summary["gait"] not in GAITS:
         raise ReportError(
-            f"{name} summary.json: gait = {summary['gait']!r}; valid choices: {', '.join(GAITS)}"
+            f"{name} summary.json: gait = {bounded_repr(summary['gait'])}; "
+            f"valid choices: {', '.join(GAITS)}"
         )
     try:
         mass_kg = float(summary["robot_mass_kg"])
     except (TypeError, ValueError) as error:
         raise ReportError(
-            f"{name} summary.json: robot_mass_kg = {summary['robot_mass_kg']!r} is not a number"
+            f"{name} summary.json: robot_mass_kg = {bounded_repr(summary['robot_mass_kg'])} "
+            "is not a number"
         ) from error
-    if not mass_kg > 0.0:
+    if not 0.0 < mass_kg < math.inf:
         raise ReportError(f"{name} summary.json: robot_mass_kg = {mass_kg!r} must be positive")
 
 
@@ -221,7 +263,7 @@ def _parse_joint_roles(joint_roles: object, name: str) -> tuple[JointInfo, ...]:
     if not isinstance(joint_roles, Mapping) or not joint_roles:
         raise ReportError(
             f"{name} summary.json: joint_roles must be a non-empty mapping "
-            f"joint name → {{role, side}}, got {joint_roles!r}"
+            f"joint name → {{role, side}}, got {bounded_repr(joint_roles)}"
         )
     joints = tuple(_joint_info(str(joint), entry, name) for joint, entry in joint_roles.items())
     seen: dict[tuple[str, str], str] = {}
@@ -246,7 +288,7 @@ def _joint_info(joint: str, entry: object, name: str) -> JointInfo:
         role, side = str(entry[0]), str(entry[1])
     else:
         raise ReportError(
-            f"{name} summary.json: joint_roles[{joint!r}] = {entry!r}; expected "
+            f"{name} summary.json: joint_roles[{joint!r}] = {bounded_repr(entry)}; expected "
             "{'role': ..., 'side': ...}, [role, side] or a role string"
         )
     if side not in JOINT_SIDES:
@@ -274,6 +316,10 @@ def _check_log(log: pd.DataFrame, joints: tuple[JointInfo, ...], name: str) -> N
         raise ReportError(f"{name} log.csv lacks the column(s) {', '.join(missing)}")
     if len(log) < 2:
         raise ReportError(f"{name} log.csv has {len(log)} row(s); at least 2 are needed")
+    numeric = [column for column in wanted if column != "phase"]
+    numeric += [column for column in _OPTIONAL_NUMERIC_LOG_COLUMNS if column in log.columns]
+    for column in numeric:
+        _check_numeric_column(log, column, name)
     time_s = log["t"].to_numpy(dtype=float)
     if not np.all(np.diff(time_s) > 0.0):
         raise ReportError(f"{name} log.csv: column t is not strictly increasing")
@@ -282,4 +328,45 @@ def _check_log(log: pd.DataFrame, joints: tuple[JointInfo, ...], name: str) -> N
         raise ReportError(
             f"{name} log.csv: phase value(s) {', '.join(unknown)} unknown; "
             f"valid choices: {', '.join(PHASE_LABELS)}"
+        )
+
+
+def _check_numeric_column(log: pd.DataFrame, column: str, name: str) -> None:
+    """Raise naming the first row whose cell is not a finite number."""
+    values = pd.to_numeric(log[column], errors="coerce").to_numpy(dtype=float)
+    bad = np.flatnonzero(~np.isfinite(values))
+    if bad.size:
+        row = int(bad[0])
+        raise ReportError(
+            f"{name} log.csv: column {column} = {bounded_repr(log[column].iloc[row])} "
+            f"at row {row + 1} is not a finite number"
+        )
+
+
+def _check_log_matches_summary(log: pd.DataFrame, summary: Mapping[str, Any], name: str) -> None:
+    """Raise when the log is shorter or longer than the summary written with it says.
+
+    The summary's ``log_rows`` must equal the row count; without it (older run
+    directories) its ``steps`` must equal the log's touchdowns (contact rises),
+    which is how the simulator counted them.
+    """
+    rows = summary.get(LOG_ROWS_KEY)
+    if rows is not None:
+        if rows != len(log):
+            raise ReportError(
+                f"{name} log.csv has {len(log)} rows but summary.json says {LOG_ROWS_KEY} = "
+                f"{rows}: the log is cut or belongs to another run"
+            )
+        return
+    steps = summary.get(STEPS_KEY)
+    if steps is None or not all(column in log.columns for column in _LOG_CONTACT_COLUMNS):
+        return
+    touchdowns = 0
+    for column in _LOG_CONTACT_COLUMNS:
+        contact = log[column].to_numpy(dtype=float) > 0.5
+        touchdowns += int(np.count_nonzero(contact[1:] & ~contact[:-1]))
+    if touchdowns != steps:
+        raise ReportError(
+            f"{name} log.csv holds {touchdowns} touchdowns but summary.json says steps = "
+            f"{steps}: the log is cut or belongs to another run"
         )

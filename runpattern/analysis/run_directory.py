@@ -4,24 +4,124 @@ A run directory written by ``runpattern simulate`` holds ``log.csv`` and
 ``summary.json``; this module reads them into :class:`~.run_data.RunData` (which
 validates them) and finds the velocity and torque limits of the robot's
 actuators for the report's torque-speed figure.
+
+Every read is checked before anything is computed from it, each failure a
+one-line :class:`~runpattern.errors.ReportError` naming the file, and where it
+applies the column or key and the value: a file missing, unreadable, larger
+than :data:`MAX_RUN_FILE_BYTES`, not UTF-8, empty, cut mid-row (the tool ends
+every line, so a last line without its newline is a cut), not a table,
+``summary.json`` not a JSON object; the contents are then checked by
+:meth:`RunData.from_frames` (types, NaN, a log shorter than the summary says).
 """
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
 from ..errors import ReportError
 from .run_data import RunData
 
-__all__ = ["LOG_FILE", "SUMMARY_FILE", "actuator_limits", "read_log", "read_run"]
+__all__ = [
+    "LOG_FILE",
+    "MAX_RUN_FILE_BYTES",
+    "SUMMARY_FILE",
+    "actuator_limits",
+    "read_log",
+    "read_run",
+    "read_summary",
+]
 
 #: The log table of a run directory.
 LOG_FILE = "log.csv"
 #: The summary document of a run directory.
 SUMMARY_FILE = "summary.json"
+#: Largest log or summary read, in [bytes] (a 15.6 s HRP1 run logs 31 MB at 1 kHz).
+MAX_RUN_FILE_BYTES = 8 * 2**30
+
+
+def _read_text(path: Path, what: str) -> str:
+    """A run file's text, refused when missing, too big or not UTF-8.
+
+    Raises:
+        ReportError: Naming the file and what is wrong with it.
+    """
+    if not path.is_file():
+        raise ReportError(f"{what}: {path} not found (is {path.parent} a run directory?)")
+    try:
+        size = path.stat().st_size
+        if size > MAX_RUN_FILE_BYTES:
+            raise ReportError(f"{what}: {path} is {size} bytes, over {MAX_RUN_FILE_BYTES}")
+        raw = path.read_bytes()
+    except OSError as error:
+        raise ReportError(f"{what}: cannot read {path} ({error.strerror or error})") from None
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ReportError(
+            f"{what}: {path} is not UTF-8 text (byte 0x{raw[error.start]:02x} "
+            f"at offset {error.start})"
+        ) from None
+
+
+def _read_table(path: Path, what: str) -> pd.DataFrame:
+    """A log table, refused when empty, cut mid-row or not a table.
+
+    Raises:
+        ReportError: Naming the file, the line and what is wrong.
+    """
+    text = _read_text(path, what)
+    if not text.strip():
+        raise ReportError(f"{what}: {path} is empty")
+    if not text.endswith("\n"):
+        line = text.count("\n") + 1
+        raise ReportError(
+            f"{what}: {path} is cut mid-row (line {line} has no end; was the run interrupted?)"
+        )
+    try:
+        table = pd.read_csv(io.StringIO(text))
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as error:
+        detail = " ".join(str(error).split())[:200]
+        raise ReportError(f"{what}: {path} is not a CSV table ({detail})") from None
+    header_fields = text.partition("\n")[0].count(",") + 1
+    short = [
+        k
+        for k, line in enumerate(text.splitlines()[1:], start=2)
+        if line.count(",") + 1 < header_fields
+    ]
+    if short:
+        raise ReportError(
+            f"{what}: {path} line {short[0]} has fewer fields than the header "
+            f"({header_fields}); the log is cut or corrupted"
+        )
+    return table
+
+
+def read_summary(path: Path, what: str) -> dict[str, Any]:
+    """A summary.json document, refused unless it is a JSON object.
+
+    Raises:
+        ReportError: Naming the file and what is wrong.
+    """
+    text = _read_text(path, what)
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ReportError(
+            f"{what}: {path} is not valid JSON ({error.msg}, line {error.lineno})"
+        ) from None
+    except RecursionError:
+        raise ReportError(f"{what}: {path} is nested too deeply to be a summary") from None
+    if not isinstance(document, dict):
+        raise ReportError(
+            f"{what}: {path} holds {type(document).__name__ if document is not None else 'null'}, "
+            "not a JSON object"
+        )
+    return document
 
 
 def read_run(run_dir: Path, name: str) -> RunData:
@@ -36,26 +136,28 @@ def read_run(run_dir: Path, name: str) -> RunData:
             contents fail :meth:`RunData.from_frames`'s checks.
     """
     log_path, summary_path = run_dir / LOG_FILE, run_dir / SUMMARY_FILE
+    if not run_dir.is_dir():
+        raise ReportError(f"{name}: {run_dir} is not a folder (give a run directory)")
     for path in (log_path, summary_path):
         if not path.is_file():
             raise ReportError(f"{name}: {path} not found (is {run_dir} a run directory?)")
-    try:
-        summary = json.loads(summary_path.read_text())
-    except json.JSONDecodeError as error:
-        raise ReportError(f"{name}: {summary_path} is not valid JSON ({error.msg})") from None
-    return RunData.from_frames(pd.read_csv(log_path), summary, name=name)
+    summary = read_summary(summary_path, name)
+    return RunData.from_frames(_read_table(log_path, name), summary, name=name)
 
 
 def read_log(run_dir: Path) -> pd.DataFrame:
     """The log table of a run directory, unvalidated (Figure 8 needs only a few columns).
 
     Raises:
-        ReportError: The directory has no log.
+        ReportError: The directory has no log, or it is empty, cut or not a table.
     """
     path = run_dir / LOG_FILE
     if not path.is_file():
-        raise ReportError(f"{path} not found")
-    return pd.read_csv(path)
+        raise ReportError(f"{path} not found (is {run_dir} a run directory?)")
+    log = _read_table(path, str(run_dir))
+    if "t" not in log.columns or not pd.api.types.is_numeric_dtype(log["t"]):
+        raise ReportError(f"{path}: column t is missing or not numeric")
+    return log
 
 
 def actuator_limits(run: RunData, actuators: Path | None) -> dict[str, tuple[float, float]]:

@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import difflib
 import importlib.metadata
+import math
 import sysconfig
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
@@ -49,7 +50,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from runpattern.errors import RobotDescriptionError
+from runpattern.errors import RobotDescriptionError, bounded_repr
 
 __all__ = [
     "SIDES",
@@ -327,16 +328,39 @@ def load_robot_description(path: Path | str) -> RobotDescription:
 
 
 def _parse(source: Path) -> _RobotFile:
+    """robot.yaml validated; every failure is one line naming the file and the key."""
     if not source.is_file():
         raise RobotDescriptionError(f"robot description not found: {source}")
     try:
         raw = yaml.safe_load(source.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise RobotDescriptionError(f"{source}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise RobotDescriptionError(f"{source}: not UTF-8 text (offset {exc.start})") from None
     except yaml.YAMLError as exc:
-        raise RobotDescriptionError(f"{source}: not valid YAML: {exc}") from exc
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark is not None else "unknown line"
+        problem = getattr(exc, "problem", None) or "malformed"
+        raise RobotDescriptionError(f"{source}: not valid YAML ({where}: {problem})") from None
+    if not isinstance(raw, dict):
+        raise RobotDescriptionError(
+            f"{source}: must be a YAML mapping (urdf, body_frame, legs, ...), "
+            f"not {type(raw).__name__}"
+        )
     try:
         return _RobotFile.model_validate(raw)
     except ValidationError as exc:
-        raise RobotDescriptionError(f"{source}: invalid robot description: {exc}") from exc
+        first = exc.errors()[0]
+        key = ".".join(str(part) for part in first["loc"]) or "<robot.yaml>"
+        if first["type"] == "missing":
+            reason = "required key is missing"
+        elif first["type"] == "extra_forbidden":
+            reason = "unknown key"
+        else:
+            reason = f"{bounded_repr(first.get('input'))}: {first['msg']}"
+        more = len(exc.errors()) - 1
+        extra = f" (and {more} more problem{'s' if more > 1 else ''})" if more else ""
+        raise RobotDescriptionError(f"{source}: {key}: {reason}{extra}") from None
 
 
 def _relative(source: Path, relative: str) -> Path:
@@ -417,9 +441,12 @@ def read_urdf_names(urdf_path: Path) -> UrdfNames:
     try:
         root = ET.parse(urdf_path).getroot()
     except ET.ParseError as exc:
-        raise RobotDescriptionError(f"{urdf_path}: not valid URDF XML: {exc}") from exc
+        raise RobotDescriptionError(f"urdf {urdf_path}: not valid URDF XML: {exc}") from None
+    except OSError as exc:
+        raise RobotDescriptionError(f"urdf {urdf_path}: cannot read ({exc.strerror})") from None
     if root.tag != "robot":
-        raise RobotDescriptionError(f"{urdf_path}: top element is <{root.tag}>, not <robot>")
+        raise RobotDescriptionError(f"urdf {urdf_path}: top element is <{root.tag}>, not <robot>")
+    _check_mass(urdf_path, root)
     links = tuple(str(e.get("name")) for e in root.findall("link"))
     joints = root.findall("joint")
     children = {str(c.get("link")) for j in joints for c in j.findall("child")}
@@ -434,6 +461,29 @@ def read_urdf_names(urdf_path: Path) -> UrdfNames:
         ),
         all_joints=tuple(str(j.get("name")) for j in joints),
     )
+
+
+def _check_mass(urdf_path: Path, root: ET.Element) -> None:
+    """Raise unless every ``<mass value>`` is a finite number ≥ 0 and the total is positive."""
+    total_kg = 0.0
+    for link in root.findall("link"):
+        for mass in link.findall("inertial/mass"):
+            text = mass.get("value")
+            try:
+                value_kg = float(text) if text is not None else math.nan
+            except ValueError:
+                value_kg = math.nan
+            if not 0.0 <= value_kg < math.inf:
+                raise RobotDescriptionError(
+                    f"urdf {urdf_path}: link {link.get('name')!r} mass value = "
+                    f"{bounded_repr(text)} must be a finite number ≥ 0 [kg]"
+                )
+            total_kg += value_kg
+    if not total_kg > 0.0:
+        raise RobotDescriptionError(
+            f"urdf {urdf_path}: total link mass is {total_kg} kg; a robot needs mass "
+            "(<inertial><mass value=...>)"
+        )
 
 
 def _check_name(source: Path, key: str, name: str, valid: tuple[str, ...], kind: str) -> None:
