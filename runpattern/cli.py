@@ -1,37 +1,105 @@
 """Command-line interface: parse, call the library, write files. Nothing more.
 
-Each command parses its arguments, calls one library function and writes what
-it returns through :mod:`runpattern.outputs`. Exit codes: 0 success, 1 a run
-that fell or a regression, 2 bad input (the message names the field and the
-value; no traceback, no files written).
+Each command checks its ``--out`` (:mod:`runpattern.outputs`) and its inputs
+before any work, takes the output's lock, calls one library function and writes
+what it returns as a whole. Exit codes: 0 success, 1 a run that fell or a
+regression, 2 bad input (one line naming the field and the value; no
+traceback, no files written), 3 an internal error (one line; ``--debug``
+prints the traceback), 130 / 143 interrupted by SIGINT / SIGTERM (the output
+left as it was, temporaries removed).
+
+One handler (:class:`_Commands`) turns every :class:`RunpatternError` into its
+one line, and anything unforeseen into ``internal error: ...``; SIGTERM is
+handled like SIGINT.
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
+import math
+import signal
 import sys
+import traceback
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from types import FrameType
+from typing import TYPE_CHECKING, Annotated, Any
 
+import click
 import typer
 from rich.console import Console
 from rich.table import Table
+from typer.core import TyperGroup
 
-from .errors import RunpatternError
+from .errors import ReportError, RunpatternError
 
 if TYPE_CHECKING:
     from .sim.loop import ProgressCallback
 
-__all__ = ["EXIT_BAD_INPUT", "EXIT_FAILED", "app", "main"]
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_FAILED",
+    "EXIT_INTERNAL_ERROR",
+    "EXIT_SIGINT",
+    "EXIT_SIGTERM",
+    "app",
+    "main",
+]
 
 #: Exit status for bad input (same as typer's own usage errors).
 EXIT_BAD_INPUT = 2
 #: Exit status of a run that fell or a regression check that found moved values.
 EXIT_FAILED = 1
+#: Exit status of an unforeseen error (a bug): one line, the traceback with --debug.
+EXIT_INTERNAL_ERROR = 3
+#: Exit status after SIGINT (Ctrl-C) and SIGTERM: 128 + the signal's number, as a shell's.
+EXIT_SIGINT = 128 + signal.SIGINT
+EXIT_SIGTERM = 128 + signal.SIGTERM
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C's KeyboardInterrupt so every cleanup runs."""
+
+
+def _raise_terminated(signum: int, frame: FrameType | None) -> None:
+    raise _Terminated()
+
+
+class _Commands(TyperGroup):
+    """The command group, with the one top-level handler of every command's errors."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        """Run the command; turn errors and interrupts into one line and an exit status."""
+        previous = signal.signal(signal.SIGTERM, _raise_terminated)
+        try:
+            return super().invoke(ctx)
+        except (typer.Exit, typer.Abort, click.exceptions.Exit, click.ClickException, click.Abort):
+            raise
+        except RunpatternError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+        except KeyboardInterrupt as interrupt:
+            terminated = isinstance(interrupt, _Terminated)
+            name = "SIGTERM" if terminated else "SIGINT"
+            typer.echo(f"interrupted ({name}); outputs left as they were", err=True)
+            raise typer.Exit(EXIT_SIGTERM if terminated else EXIT_SIGINT) from None
+        except Exception as error:  # the one place the unforeseen is caught
+            if ctx.params.get("debug"):
+                traceback.print_exc()
+            summary = " ".join(str(error).split())[:300]
+            typer.echo(
+                f"internal error: {type(error).__name__}: {summary} "
+                "(rerun with --debug for the traceback)",
+                err=True,
+            )
+            raise typer.Exit(EXIT_INTERNAL_ERROR) from None
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+
 
 app = typer.Typer(
+    cls=_Commands,
     add_completion=False,
     no_args_is_help=True,
     help="Running-pattern generation and actuator sizing for humanoid robots.",
@@ -40,13 +108,17 @@ app = typer.Typer(
 
 
 @app.callback()
-def _root() -> None:
+def _root(
+    debug: Annotated[
+        bool, typer.Option("--debug", help="print the traceback of an internal error")
+    ] = False,
+) -> None:
     """runpattern: what must a humanoid's actuators deliver for it to run at a given speed?"""
 
 
-def _fail(error: RunpatternError) -> typer.Exit:
-    typer.echo(f"error: {error}", err=True)
-    return typer.Exit(EXIT_BAD_INPUT)
+def _holder(command: str) -> str:
+    """Who holds an output's lock, for the message a second writer reads."""
+    return f"runpattern {command}"
 
 
 @contextlib.contextmanager
@@ -102,15 +174,27 @@ def solve(
         typer.Option(help="write pattern.csv, pattern.png (and joints.csv with a robot) here"),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    overrides: Annotated[
+        list[str] | None,
+        typer.Option("--set", help="KEY=VALUE over the spec, e.g. gait.speed=2"),
+    ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print nothing but errors")] = False,
 ) -> None:
     """Solve the gait of SPEC (running: α, ω, k_ẋ and its stability); optionally write it."""
     from .spec import load_spec, resolve_robot_path
 
+    if out is not None:
+        from .outputs import PATTERN_FOLDER, check_output_folder
+
+        check_output_folder(out, PATTERN_FOLDER)
     joints = None
-    try:
-        gait_spec = load_spec(spec)
-        robot_path = resolve_robot_path(gait_spec, spec)
+    gait_spec = load_spec(spec, overrides or [])
+    robot_path = resolve_robot_path(gait_spec, spec)
+    with contextlib.ExitStack() as stack:
+        if out is not None:
+            from .outputs import output_lock
+
+            stack.enter_context(output_lock(out, _holder("solve")))
         if out is not None and robot_path is not None:
             # The front of a simulation: the robot, the gait at its height, the IK of
             # the whole pattern (reach and joint limits checked).
@@ -121,12 +205,10 @@ def solve(
             solution, joints = plan.solution, plan.trajectory
         else:
             solution = gait_spec.solve_gait()
-    except RunpatternError as error:
-        raise _fail(error) from None
-    if out is not None:
-        from .outputs import pattern_files, write_atomically
+        if out is not None:
+            from .outputs import PATTERN_FOLDER, pattern_files, replace_folder
 
-        write_atomically(out, pattern_files(solution, str(spec), joints))
+            replace_folder(out, PATTERN_FOLDER, pattern_files(solution, str(spec), joints))
     if as_json:
         typer.echo(json.dumps(solution.summary, default=float))
     elif not quiet:
@@ -144,7 +226,7 @@ def simulate(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
 ) -> None:
     """Simulate SPEC's pattern on its robot in pybullet; write log.csv, summary.json, frames."""
-    from .outputs import run_files, write_atomically
+    from .outputs import RUN_FOLDER, check_output_folder, output_lock, replace_folder, run_files
     from .sim.pipeline import (
         duration_s,
         plan_simulation,
@@ -154,18 +236,17 @@ def simulate(
     )
     from .spec import load_spec, resolve_robot_path
 
-    try:
-        gait_spec = load_spec(spec, overrides or [])
-        robot_path = resolve_robot_path(gait_spec, spec)
+    check_output_folder(out, RUN_FOLDER)
+    gait_spec = load_spec(spec, overrides or [])
+    robot_path = resolve_robot_path(gait_spec, spec)
+    with output_lock(out, _holder("simulate")):
         with _progress_bar(quiet, "inverse kinematics") as ik_progress:
             plan = plan_simulation(gait_spec, spec, robot_path, ik_progress)
         with _progress_bar(quiet, f"simulating {spec.name}") as progress:
             result = run_plan(plan, progress)
-    except RunpatternError as error:  # bad input, or a robot the controller cannot drive
-        raise _fail(error) from None
-    summary = summary_document(plan, result)
-    frame_times_s, gif_times_s = snapshot_times_s(plan.sim, duration_s(plan))
-    write_atomically(out, run_files(result, summary, frame_times_s, gif_times_s))
+        summary = summary_document(plan, result)
+        frame_times_s, gif_times_s = snapshot_times_s(plan.sim, duration_s(plan))
+        replace_folder(out, RUN_FOLDER, run_files(result, summary, frame_times_s, gif_times_s))
     if result.fall is not None:
         fall = result.fall
         typer.echo(
@@ -195,20 +276,29 @@ def sweep(
     scheduler: Annotated[
         str | None, typer.Option(help="Dask scheduler address (tcp://host:8786) for a cluster")
     ] = None,
-    workers: Annotated[int, typer.Option(help="local Dask worker processes; 0: no Dask")] = 0,
+    workers: Annotated[
+        int | None, typer.Option(help="local Dask worker processes (default: serial, no Dask)")
+    ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
 ) -> None:
     """Solve (and --simulate) SPEC over a grid of overrides, serially or on Dask."""
-    from .outputs import csv_bytes, write_atomically
-    from .sweep import SWEEP_FLOAT_FORMAT, plan_sweep, run_sweep, sweep_table
+    from .outputs import (
+        SWEEP_FOLDER,
+        check_output_folder,
+        csv_bytes,
+        output_lock,
+        replace_folder,
+    )
+    from .sweep import SWEEP_FLOAT_FORMAT, check_executor, plan_sweep, run_sweep, sweep_table
 
-    try:
-        plan = plan_sweep(spec, vary)
+    check_output_folder(out, SWEEP_FOLDER)
+    plan = plan_sweep(spec, vary)
+    check_executor(scheduler, workers)
+    with output_lock(out, _holder("sweep")):
         with _progress_bar(quiet, f"sweeping {len(plan.cases)} cases", unit="cases") as progress:
             rows = run_sweep(plan, simulate_cases, scheduler, workers, progress)
-    except RunpatternError as error:  # bad input, or dask.distributed missing
-        raise _fail(error) from None
-    write_atomically(out, {"sweep.csv": csv_bytes(sweep_table(rows), SWEEP_FLOAT_FORMAT)})
+        table = csv_bytes(sweep_table(rows), SWEEP_FLOAT_FORMAT)
+        replace_folder(out, SWEEP_FOLDER, {"sweep.csv": table})
     failed = [row for row in rows if row.get("error")]
     if not quiet:
         typer.echo(f"{len(rows)} cases, {len(failed)} with errors; wrote {out / 'sweep.csv'}")
@@ -232,10 +322,13 @@ def report(
 ) -> None:
     """Actuator requirements of RUN_DIR against --baseline: Tables 2–4, Figures 10, 12–14."""
     from .analysis import actuator_limits, read_run
-    from .outputs import write_atomically
-    from .report import build_report, read_reference
+    from .outputs import REPORT_FOLDER, check_output_folder, output_lock, replace_folder
+    from .report import build_report
 
-    try:
+    check_output_folder(out, REPORT_FOLDER)
+    _check_report_numbers(rtol, window_start, window_end)
+    reference = _read_check_reference(check) if check is not None else None
+    with output_lock(out, _holder("report")):
         run = read_run(run_dir, "run")
         built = build_report(
             run,
@@ -244,12 +337,10 @@ def report(
             window_start_s=window_start,
             window_end_s=window_end,
             limits=actuator_limits(run, actuators),
-            reference=read_reference(check) if check is not None else None,
+            reference=reference,
             rtol=rtol,
         )
-    except RunpatternError as error:
-        raise _fail(error) from None
-    write_atomically(out, built.files)
+        replace_folder(out, REPORT_FOLDER, built.files)
     if built.regression is not None:
         if not built.regression.ok:
             typer.echo(built.regression.describe(), err=True)
@@ -265,19 +356,70 @@ def figure8(
 ) -> None:
     """Figure 8 analog: vertical height and leg length at zero speed, with and without Fig. 9."""
     from .analysis import read_log
-    from .outputs import write_atomically
+    from .outputs import check_output_file, output_lock, write_file_atomically
     from .report import figure8_png
 
-    try:
+    check_output_file(out)
+    with output_lock(out, _holder("figure8")):
         png = figure8_png(
             {
                 "with landing modification": read_log(with_modification),
                 "without landing modification": read_log(without_modification),
             }
         )
-    except RunpatternError as error:
-        raise _fail(error) from None
-    write_atomically(out.parent, {out.name: png})
+        write_file_atomically(out, png)
+
+
+def _check_report_numbers(
+    rtol: float, window_start_s: float | None, window_end_s: float | None
+) -> None:
+    """Refuse a negative or non-finite --rtol and a non-finite or reversed window, before work.
+
+    Raises:
+        ReportError: Naming the option and its value.
+    """
+    if not 0.0 <= rtol < math.inf:
+        raise ReportError(f"--rtol = {rtol!r}: must be a finite number ≥ 0")
+    for option, value in (("--window-start", window_start_s), ("--window-end", window_end_s)):
+        if value is not None and not 0.0 <= value < math.inf:
+            raise ReportError(f"{option} = {value!r}: must be a finite time ≥ 0 [s]")
+    if window_start_s is not None and window_end_s is not None and window_end_s <= window_start_s:
+        raise ReportError(
+            f"--window-end = {window_end_s!r}: must be after --window-start = {window_start_s!r}"
+        )
+
+
+def _read_check_reference(path: Path) -> Any:
+    """The --check reference table, refused unless it is a requirements table of numbers.
+
+    Raises:
+        ReportError: Naming --check, the file, and the column or cell at fault.
+    """
+    import pandas as pd
+
+    from .report import REQUIREMENT_COLUMNS, read_reference
+
+    try:
+        table = read_reference(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, ValueError) as e:
+        detail = " ".join(str(e).split())[:200]
+        raise ReportError(f"--check {path}: not a requirements table ({detail})") from None
+    except OSError as error:
+        raise ReportError(f"--check {path}: cannot read ({error.strerror or error})") from None
+    missing = [c for c in ("joint", "side", "quantity", "value") if c not in table.columns]
+    if missing:
+        raise ReportError(
+            f"--check {path}: lacks the column(s) {', '.join(missing)} "
+            f"(a requirements.csv has {', '.join(REQUIREMENT_COLUMNS)})"
+        )
+    values = pd.to_numeric(table["value"], errors="coerce")
+    bad = values.isna() & table["value"].notna()
+    if bad.any():
+        row = int(bad.to_numpy().nonzero()[0][0])
+        raise ReportError(
+            f"--check {path}: value = {table['value'].iloc[row]!r} at row {row + 2} is not a number"
+        )
+    return table
 
 
 def main(argv: list[str] | None = None) -> None:

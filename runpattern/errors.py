@@ -130,8 +130,11 @@ class ReportError(RunpatternError):
 
 
 class OutputError(RunpatternError):
-    """An output path cannot be written: a file where a folder belongs, no write
-    permission, a folder holding another kind of output, or another writer holding it."""
+    """An output path cannot be written.
+
+    A file where a folder belongs, no write permission, a folder holding another
+    kind of output, or another writer holding its lock.
+    """
 
 
 class ClusterError(RunpatternError):

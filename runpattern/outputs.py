@@ -189,6 +189,7 @@ def run_files(
 
     ``summary.json`` describes the result only, so identical runs give identical
     bytes; the wall-clock numbers (:data:`TIMING_KEYS`) go into ``timing.json``.
+    The summary gains ``log_rows``, the row count of ``log.csv``.
 
     Args:
         result: The simulation's result, its snapshots included.
@@ -198,12 +199,14 @@ def run_files(
     """
     import numpy as np
 
+    from .analysis.run_data import LOG_ROWS_KEY
     from .sim.pipeline import GIF_FRAME_MS
     from .sim.recorder import LOG_FLOAT_FORMAT
     from .sim.snapshots import animated_gif
     from .sim.snapshots import png_bytes as snapshot_png_bytes
 
     described = {key: value for key, value in summary.items() if key not in TIMING_KEYS}
+    described[LOG_ROWS_KEY] = len(result.log)  # a reader can tell a cut log from a short run
     timing = {key: summary[key] for key in TIMING_KEYS if key in summary}
     files = {
         "log.csv": csv_bytes(result.log, LOG_FLOAT_FORMAT),

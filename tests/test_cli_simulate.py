@@ -26,8 +26,7 @@ SUMMARY_KEYS = {
     "slip_m",
     "robot_mass_kg",
     "dt_s",
-    "wall_time_s",
-    "sim_steps_per_s",
+    "log_rows",
     "mode",
     "gait",
     "joint_roles",
@@ -54,10 +53,15 @@ def test_run_directory_contract(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) >= SUMMARY_KEYS
+    # The machine's timings live beside the result, so summary.json is byte-identical.
+    assert not set(summary) & {"wall_time_s", "sim_steps_per_s"}
+    timing = json.loads((out / "timing.json").read_text())
+    assert set(timing) == {"wall_time_s", "sim_steps_per_s"} and timing["wall_time_s"] > 0.0
     assert summary["fell"] is False and summary["mode"] == "paper_pd"
     assert abs(summary["robot_mass_kg"] - 117.0) < 0.5
     log = pd.read_csv(out / "log.csv")
     assert len(log) == 400  # 0.4 s at 1 kHz
+    assert summary["log_rows"] == len(log)
     for column in (
         "t",
         "base_x",
@@ -98,12 +102,13 @@ def test_simulate_without_a_robot_is_bad_input(tmp_path: Path) -> None:
     assert not (tmp_path / "x").exists()
 
 
-def test_same_spec_same_log_bytes(tmp_path: Path) -> None:
+def test_same_spec_same_log_and_summary_bytes(tmp_path: Path) -> None:
     spec = _spec(tmp_path, duration=0.2, snapshots=0, gif_frames=0)
     for name in ("a", "b"):
         result = runner.invoke(app, ["simulate", str(spec), "--out", str(tmp_path / name), "-q"])
         assert result.exit_code == 0, result.output
-    assert (tmp_path / "a" / "log.csv").read_bytes() == (tmp_path / "b" / "log.csv").read_bytes()
+    for file in ("log.csv", "summary.json"):
+        assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
 
 
 def test_set_overrides_the_spec(tmp_path: Path) -> None:
