@@ -26,11 +26,11 @@ from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Annotated, Any
 
-import click
 import typer
 from rich.console import Console
 from rich.table import Table
 from typer.core import TyperGroup
+from typer.exceptions import TyperException
 
 from .errors import ReportError, RunpatternError
 
@@ -69,12 +69,12 @@ def _raise_terminated(signum: int, frame: FrameType | None) -> None:
 class _Commands(TyperGroup):
     """The command group, with the one top-level handler of every command's errors."""
 
-    def invoke(self, ctx: click.Context) -> Any:
+    def invoke(self, ctx: Any) -> Any:  # typer's vendored click Context
         """Run the command; turn errors and interrupts into one line and an exit status."""
         previous = signal.signal(signal.SIGTERM, _raise_terminated)
         try:
             return super().invoke(ctx)
-        except (typer.Exit, typer.Abort, click.exceptions.Exit, click.ClickException, click.Abort):
+        except (typer.Exit, typer.Abort, TyperException):  # usage errors, exits: typer's own
             raise
         except RunpatternError as error:
             typer.echo(f"error: {error}", err=True)

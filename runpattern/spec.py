@@ -794,6 +794,15 @@ def _valid_keys(model: type[BaseModel], location: tuple[Any, ...]) -> list[str]:
     return sorted(model.model_fields)
 
 
+#: pydantic's bound violations, as the message words them and the bound's context key.
+_BOUND_WORDS = {
+    "greater_than": (">", "gt"),
+    "greater_than_equal": ("≥", "ge"),
+    "less_than": ("<", "lt"),
+    "less_than_equal": ("≤", "le"),
+}
+
+
 def _spec_error(error: ValidationError, model: type[BaseModel]) -> SpecError:
     errors = error.errors()
     # A misspelt key also makes the intended key "missing": report the unknown one.
@@ -809,6 +818,10 @@ def _spec_error(error: ValidationError, model: type[BaseModel]) -> SpecError:
         return SpecError(field, None, "required key is missing")
     if isinstance(value, float) and not math.isfinite(value):
         return SpecError(field, value, "must be a finite number")
+    bound = _BOUND_WORDS.get(first["type"])
+    limit = first.get("ctx", {}).get(bound[1]) if bound is not None else None
+    if bound is not None and isinstance(limit, int | float):
+        return SpecError(field, value, f"must be {bound[0]} {limit:g}")
     return SpecError(field, value, first["msg"])
 
 
@@ -897,7 +910,7 @@ def _expanded_nodes(root: yaml.Node, path: Path) -> int:
             raise SpecError(
                 "<spec>",
                 str(path),
-                f"expands to over {MAX_SPEC_NODES} YAML nodes (aliases of aliases?); refused",
+                f"expands to over {MAX_SPEC_NODES} YAML nodes (a spec has a few dozen); refused",
             )
     return sizes[id(root)]
 

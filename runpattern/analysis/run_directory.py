@@ -78,26 +78,23 @@ def _read_table(path: Path, what: str) -> pd.DataFrame:
     if not text.strip():
         raise ReportError(f"{what}: {path} is empty")
     if not text.endswith("\n"):
-        line = text.count("\n") + 1
+        last = text.count("\n") + 1
         raise ReportError(
-            f"{what}: {path} is cut mid-row (line {line} has no end; was the run interrupted?)"
+            f"{what}: {path} is cut mid-row (line {last} has no end; was the run interrupted?)"
         )
+    header_fields = text.partition("\n")[0].count(",") + 1
+    for number, line in enumerate(text.splitlines()[1:], start=2):
+        fields = line.count(",") + 1
+        if fields != header_fields:
+            raise ReportError(
+                f"{what}: {path} line {number} has {fields} fields, the header {header_fields}; "
+                "the log is cut or corrupted"
+            )
     try:
         table = pd.read_csv(io.StringIO(text))
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as error:
         detail = " ".join(str(error).split())[:200]
         raise ReportError(f"{what}: {path} is not a CSV table ({detail})") from None
-    header_fields = text.partition("\n")[0].count(",") + 1
-    short = [
-        k
-        for k, line in enumerate(text.splitlines()[1:], start=2)
-        if line.count(",") + 1 < header_fields
-    ]
-    if short:
-        raise ReportError(
-            f"{what}: {path} line {short[0]} has fewer fields than the header "
-            f"({header_fields}); the log is cut or corrupted"
-        )
     return table
 
 

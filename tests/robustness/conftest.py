@@ -8,14 +8,14 @@ the test says it must (a key, a file, a value).
 from __future__ import annotations
 
 import json
+import shutil
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
-from click.testing import Result
-from typer.testing import CliRunner
+from typer.testing import CliRunner, Result
 
 from runpattern.analysis import RunData
 from runpattern.cli import app
@@ -91,11 +91,21 @@ def write_run_directory(run: RunData, folder: Path, **summary: object) -> Path:
     return folder
 
 
+@pytest.fixture(scope="session")
+def _run_dirs_cache(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """Run directories written once per session (copied for each test to break)."""
+    return {"root": tmp_path_factory.mktemp("run_dirs")}
+
+
 @pytest.fixture
-def run_dirs(tmp_path: Path, make_run: Callable[..., RunData]) -> tuple[Path, Path]:
+def run_dirs(
+    tmp_path: Path, make_run: Callable[..., RunData], _run_dirs_cache: dict[str, Path]
+) -> tuple[Path, Path]:
     """A synthetic running run and walking baseline, written as run directories."""
-    run = write_run_directory(make_run(gait="run", scale=3.0), tmp_path / "run")
-    walk = write_run_directory(
-        make_run(gait="walk", speed_m_s=0.5, name="walk"), tmp_path / "walk"
-    )
-    return run, walk
+    root = _run_dirs_cache["root"]
+    if not (root / "walk").exists():
+        write_run_directory(make_run(gait="run", scale=3.0), root / "run")
+        write_run_directory(make_run(gait="walk", speed_m_s=0.5, name="walk"), root / "walk")
+    for name in ("run", "walk"):
+        shutil.copytree(root / name, tmp_path / name)
+    return tmp_path / "run", tmp_path / "walk"

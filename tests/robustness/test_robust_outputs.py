@@ -7,7 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from click.testing import Result
+from typer.testing import Result
 
 from runpattern import outputs
 from runpattern.errors import OutputError
@@ -168,7 +168,7 @@ def test_an_interrupt_while_writing_leaves_the_old_folder_whole(
 
     monkeypatch.setattr(outputs, "_write_tree", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        replace_folder(out, RUN_FOLDER, {"log.csv": b"new\n", "summary.json": b"{\"a\": 1}\n"})
+        replace_folder(out, RUN_FOLDER, {"log.csv": b"new\n", "summary.json": b'{"a": 1}\n'})
     assert (out / "log.csv").read_bytes() == b"old\n"
     assert (out / "summary.json").read_bytes() == b"{}\n"
     assert _siblings(out) == []
@@ -187,8 +187,9 @@ def test_the_next_writer_undoes_what_a_killed_one_left(tmp_path: Path) -> None:
     assert _siblings(out) == []
 
 
-def test_a_symlink_loop_out_is_one_line(tmp_path: Path, cli: Invoke, refused: Refused,
-                                        write_spec: Callable[..., Path]) -> None:
+def test_a_symlink_loop_out_is_one_line(
+    tmp_path: Path, cli: Invoke, refused: Refused, write_spec: Callable[..., Path]
+) -> None:
     loop = tmp_path / "loop"
     loop.symlink_to(loop)
     refused(cli("solve", str(write_spec()), "--out", str(loop)), 2, "--out")
