@@ -99,7 +99,8 @@ def check_inputs(run: RunData, baseline: RunData, *, allow_fallen: bool = False)
         if data.fell and not allow_fallen:
             raise ReportError(
                 f"{data.name}: the robot {data.describe_fall()}; its numbers are "
-                "not a steady-state requirement; pass --allow-fallen to report them anyway"
+                "not a steady-state requirement; pass --allow-fallen (allow_fallen=True) "
+                "to report them anyway"
             )
 
 

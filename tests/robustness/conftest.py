@@ -91,6 +91,12 @@ def write_run_directory(run: RunData, folder: Path, **summary: object) -> Path:
     return folder
 
 
+@pytest.fixture
+def write_run() -> Callable[..., Path]:
+    """:func:`write_run_directory`, for tests that write their own runs."""
+    return write_run_directory
+
+
 @pytest.fixture(scope="session")
 def _run_dirs_cache(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """Run directories written once per session (copied for each test to break)."""

@@ -211,10 +211,13 @@ def test_a_bad_window_is_refused(
 
 
 def test_a_fallen_run_names_the_flag_as_typed(
-    tmp_path: Path, cli: Invoke, refused: Refused, make_run: Callable[..., RunData]
+    tmp_path: Path,
+    cli: Invoke,
+    refused: Refused,
+    make_run: Callable[..., RunData],
+    write_run: Callable[..., Path],
 ) -> None:
-    from conftest import write_run_directory  # type: ignore[import-not-found]
-
+    write_run_directory = write_run
     run = write_run_directory(make_run(gait="run", fell=True, fall_time_s=2.0), tmp_path / "f")
     walk = write_run_directory(make_run(gait="walk", speed_m_s=0.5), tmp_path / "w")
     out = tmp_path / "report"
