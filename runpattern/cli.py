@@ -5,8 +5,9 @@ before any work, takes the output's lock, calls one library function and writes
 what it returns as a whole. Exit codes: 0 success, 1 a run that fell or a
 regression, 2 bad input (one line naming the field and the value; no
 traceback, no files written), 3 an internal error (one line; ``--debug``
-prints the traceback), 130 / 143 interrupted by SIGINT / SIGTERM (the output
-left as it was, temporaries removed).
+prints the traceback), 130 / 143 interrupted by SIGINT / SIGTERM (``--out``
+holds its old folder, or the new one if the swap had begun, never a mix;
+temporaries removed).
 
 One handler (:class:`_Commands`) turns every :class:`RunpatternError` into its
 one line, and anything unforeseen into ``internal error: ...``; SIGTERM is
@@ -82,7 +83,7 @@ class _Commands(TyperGroup):
         except KeyboardInterrupt as interrupt:
             terminated = isinstance(interrupt, _Terminated)
             name = "SIGTERM" if terminated else "SIGINT"
-            typer.echo(f"interrupted ({name}); outputs left as they were", err=True)
+            typer.echo(f"interrupted ({name}); no output half-written", err=True)
             raise typer.Exit(EXIT_SIGTERM if terminated else EXIT_SIGINT) from None
         except Exception as error:  # the one place the unforeseen is caught
             if ctx.params.get("debug"):
@@ -227,19 +228,20 @@ def simulate(
 ) -> None:
     """Simulate SPEC's pattern on its robot in pybullet; write log.csv, summary.json, frames."""
     from .outputs import RUN_FOLDER, check_output_folder, output_lock, replace_folder, run_files
-    from .sim.pipeline import (
-        duration_s,
-        plan_simulation,
-        run_plan,
-        snapshot_times_s,
-        summary_document,
-    )
     from .spec import load_spec, resolve_robot_path
 
     check_output_folder(out, RUN_FOLDER)
     gait_spec = load_spec(spec, overrides or [])
     robot_path = resolve_robot_path(gait_spec, spec)
-    with output_lock(out, _holder("simulate")):
+    with output_lock(out, _holder("simulate")):  # before the simulator's slow imports
+        from .sim.pipeline import (
+            duration_s,
+            plan_simulation,
+            run_plan,
+            snapshot_times_s,
+            summary_document,
+        )
+
         with _progress_bar(quiet, "inverse kinematics") as ik_progress:
             plan = plan_simulation(gait_spec, spec, robot_path, ik_progress)
         with _progress_bar(quiet, f"simulating {spec.name}") as progress:

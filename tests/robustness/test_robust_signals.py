@@ -100,7 +100,7 @@ def test_a_signal_leaves_the_old_folder_or_nothing(
     assert child.returncode == 128 + signum, stderr
     assert "Traceback" not in stdout + stderr
     assert stderr.strip().splitlines() == [
-        f"interrupted ({signal.Signals(signum).name}); outputs left as they were"
+        f"interrupted ({signal.Signals(signum).name}); no output half-written"
     ]
     if existing:
         assert sorted(p.name for p in out.iterdir()) == ["pattern.csv", "solution.json"]
