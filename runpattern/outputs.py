@@ -330,7 +330,41 @@ def output_lock(out: Path, holder: str, option: str = "--out") -> Iterator[None]
     Raises:
         OutputError: Another process holds the lock (the message names it).
     """
-    out.parent.mkdir(parents=True, exist_ok=True)
+    created = [folder for folder in (out.parent, *out.parent.parents) if not folder.exists()]
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fd = _acquire(out, option)
+    except OSError as error:
+        _remove_empty(created)
+        raise OutputError(f"{option} {out}: cannot lock ({error.strerror or error})") from None
+    except BaseException:
+        _remove_empty(created)
+        raise
+    try:
+        os.ftruncate(fd, 0)
+        os.write(fd, f"pid {os.getpid()}, {holder}\n".encode())
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            _lock_path(out).unlink()
+        os.close(fd)
+        if not os.path.lexists(out):  # nothing written: take back the folders made for it
+            _remove_empty(created)
+
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Remove each folder (deepest first) if it is empty."""
+    for folder in folders:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
+
+
+def _acquire(out: Path, option: str) -> int:
+    """The open, ``flock``-ed descriptor of ``out``'s lock file.
+
+    Raises:
+        OutputError: Another process holds the lock (the message names it).
+    """
     path = _lock_path(out)
     while True:
         fd = os.open(path, os.O_RDWR | os.O_CREAT, _DEFAULT_FILE_MODE & ~_current_umask())
@@ -353,15 +387,7 @@ def output_lock(out: Path, holder: str, option: str = "--out") -> Iterator[None]
         except FileNotFoundError:
             same = False
         if same:
-            break
-        os.close(fd)
-    try:
-        os.ftruncate(fd, 0)
-        os.write(fd, f"pid {os.getpid()}, {holder}\n".encode())
-        yield
-    finally:
-        with contextlib.suppress(OSError):
-            path.unlink()
+            return fd
         os.close(fd)
 
 

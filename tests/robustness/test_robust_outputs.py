@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 from typer.testing import Result
 
+import runpattern.spec
 from runpattern import outputs
-from runpattern.errors import OutputError
+from runpattern.errors import OutputError, ParameterError
 from runpattern.outputs import (
     PATTERN_FOLDER,
     RUN_FOLDER,
@@ -205,3 +206,19 @@ def test_check_output_folder_accepts_new_empty_and_same_kind(tmp_path: Path) -> 
     with pytest.raises(OutputError, match="holds a pattern"):
         check_output_folder(tmp_path / "empty", RUN_FOLDER)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty"]  # no probe left
+
+
+def test_a_failure_after_the_lock_leaves_no_folder_behind(
+    tmp_path: Path,
+    cli: Invoke,
+    refused: Refused,
+    write_spec: Callable[..., Path],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def unreachable(problem: object) -> object:
+        raise ParameterError("speed_m_s", 3.3, "touchdown offset exceeds the leg length")
+
+    monkeypatch.setattr(runpattern.spec, "solve_problem", unreachable)
+    out = tmp_path / "new" / "deeper" / "out"
+    refused(cli("solve", str(write_spec()), "--out", str(out)), 2, "gait.speed = 3.3")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["spec.yaml"]
