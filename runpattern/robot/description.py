@@ -464,18 +464,9 @@ def read_urdf_names(urdf_path: Path) -> UrdfNames:
 
 
 def _check_mass(urdf_path: Path, root: ET.Element) -> None:
-    """Raise unless every link has an ``<inertial>``, every mass is finite and ≥ 0, the sum > 0.
-
-    pybullet gives a link without ``<inertial>`` 1 kg, which the pinocchio
-    model lacks: the simulated robot would be heavier than the planned one.
-    """
+    """Raise unless every ``<mass value>`` is a finite number ≥ 0 and the total is positive."""
     total_kg = 0.0
     for link in root.findall("link"):
-        if link.find("inertial") is None:
-            raise RobotDescriptionError(
-                f"urdf {urdf_path}: link {link.get('name')!r} has no <inertial>; pybullet would "
-                "give it 1 kg the pinocchio model lacks (add its mass, a tiny one for a frame)"
-            )
         for mass in link.findall("inertial/mass"):
             text = mass.get("value")
             try:

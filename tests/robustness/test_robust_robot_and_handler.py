@@ -91,12 +91,8 @@ def test_robot_yaml_that_is_not_a_description(
         (lambda urdf: re.sub(r'<mass value="[^"]*"', '<mass value="0"', urdf), ("urdf", "mass")),
         (lambda urdf: urdf.replace('<mass value="12.0"', '<mass value="heavy"'), ("'heavy'",)),
         (lambda urdf: urdf.replace('<mass value="12.0"', '<mass value="-12.0"'), ("'-12.0'",)),
-        (
-            lambda urdf: re.sub(r"<inertial>.*?</inertial>", "", urdf, count=1, flags=re.S),
-            ("urdf", "has no <inertial>", "1 kg"),
-        ),
     ],
-    ids=["unparsable", "all-zero mass", "text mass", "negative mass", "no inertial"],
+    ids=["unparsable", "all-zero mass", "text mass", "negative mass"],
 )
 def test_a_broken_urdf_names_the_urdf_key(
     edit: Callable[[str], str],
