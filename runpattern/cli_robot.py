@@ -63,14 +63,16 @@ def init(
     ] = None,
 ) -> None:
     """Write a first robot.yaml from the URDF's kinematic tree, for you to edit."""
-    from .outputs import write_atomically
+    from .outputs import check_output_file, output_lock, write_file_atomically
     from .robot.init import init_robot_yaml
 
     if leg_length is not None and not (math.isfinite(leg_length) and leg_length > 0.0):
         raise _fail(f"--leg-length = {leg_length!r}: must be a positive finite length in metres")
     try:
-        text = init_robot_yaml(urdf, leg_length, out)
+        check_output_file(out)
+        with output_lock(out, "runpattern robot init"):
+            text = init_robot_yaml(urdf, leg_length, out)
+            write_file_atomically(out, text.encode())
     except RunpatternError as error:
         raise _fail(str(error)) from None
-    write_atomically(out.parent, {out.name: text.encode()})
     typer.echo(f"wrote {out}")
