@@ -37,17 +37,18 @@ from ..gains import PDGain
 from .arms import ArmCounterSwing
 from .estimate import MeasuredState, StateEstimator
 from .options import ArmSwingMode, StabilisedGains, StabilisedOptions
-from .phases import LegMode, LegPhases, is_touchdown
-from .placement import PlacementPlanner, predict_touchdown
+from .phases import LegMode, LegPhases, TouchdownDetector
+from .placement import GROUND_HEIGHT_M, PlacementPlanner, predict_touchdown
 from .stance import (
     attitude_moment_Nm,
     pendulum_wrench,
     rotor_torques_Nm,
     slip_damping_torques_Nm,
+    stance_ramp,
     vertical_force_N,
 )
 from .stance_force import StanceWrench, joint_torques_from_wrench
-from .swing import SwingLeg, SwingSettings, SwingTarget, swing_target
+from .swing import SOLE_PRESS_M, SwingLeg, SwingSettings, SwingTarget, swing_target
 
 __all__ = ["GRID_TOLERANCE_S", "StabilisedController"]
 
@@ -142,6 +143,9 @@ class StabilisedController(Controller):
         )
         self._arms = self._make_arms()
         self.phases = LegPhases()
+        self._detectors = tuple(TouchdownDetector() for _ in SIDES)
+        self._holds = [np.zeros(3) for _ in SIDES]
+        self._hold_since_s = [0.0 for _ in SIDES]
         self._planner = PlacementPlanner(
             self.solution,
             self._offset_m,
@@ -158,6 +162,7 @@ class StabilisedController(Controller):
         settings = SwingSettings(
             clearance_m=clearance,
             descent_s=o.swing_descent_s,
+            approach_s=o.touchdown_approach_s,
             touchdown_vertical_speed_m_s=o.touchdown_vertical_speed_m_s,
             min_horizon_s=o.min_swing_horizon_s,
             relative_to_pelvis=o.swing_relative_to_pelvis,
@@ -225,14 +230,18 @@ class StabilisedController(Controller):
                 self._lift(side, t, state, q)
         readings = (contacts.left, contacts.right)
         for side in SIDES:
+            if phases.in_stance(side):
+                continue
             swing = self._swings[side.index]
-            if not phases.in_stance(side) and is_touchdown(
+            touchdown_s = self._detectors[side.index].update(
+                t,
                 readings[side.index],
                 t - swing.liftoff_s,
                 swing.time_to_touchdown_s,
                 self.options.touchdown_window_s,
-            ):
-                self._touch_down(side, t, state, q)
+            )
+            if touchdown_s is not None:
+                self._touch_down(side, touchdown_s, t, state, q)
 
     def _lift(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
         leg = side.index
@@ -245,13 +254,22 @@ class StabilisedController(Controller):
             origin_velocity,
             q[self._legs[leg]],
         )
+        self._detectors[leg].reset()
         self.phases.lift(side, t)
 
-    def _touch_down(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
-        self.phases.touch_down(side, t)
+    def _touch_down(
+        self, side: Side, touchdown_s: float, t: float, state: MeasuredState, q: FloatArray
+    ) -> None:
+        """A touchdown confirmed at t [s]: the stance clock starts at the contact's start."""
+        self.phases.touch_down(side, touchdown_s)
+        leg = side.index
+        origin, _ = self._swing_origin(state)
+        # Continuous with the swing reference (matched to the ground: at rest in the world).
+        self._holds[leg] = self._swings[leg].sole_reference_in_world(origin)
+        self._hold_since_s[leg] = t
         if self.phases.in_stance(side.other):
             self._lift(side.other, t, state, q)
-        self.phases.events.append((t, side.value, "touchdown"))
+        self.phases.events.append((touchdown_s, side.value, "touchdown"))
 
     # ------------------------------------------------------------------ legs
 
@@ -262,13 +280,18 @@ class StabilisedController(Controller):
         o = self.options
         moment = attitude_moment_Nm(state, self.gains, o)
         wrenches: dict[Side, StanceWrench] = {}
+        ramps = {
+            side: stance_ramp(self.phases.time_since_touchdown_s(side, t), o.stance_force_ramp_s)
+            for side in SIDES
+        }
         for side in SIDES:
             if not self.phases.in_stance(side):
                 continue
             leg = side.index
-            fz = vertical_force_N(
+            since_s = self.phases.time_since_touchdown_s(side, t)
+            fz = ramps[side] * vertical_force_N(
                 self.solution.vertical,
-                self.phases.time_since_touchdown_s(side, t),
+                since_s,
                 state,
                 float(state.sole_position_in_world[leg, 2]),
                 self._mass_kg,
@@ -289,12 +312,19 @@ class StabilisedController(Controller):
                 )
                 if o.stance_rotor_feedforward and o.armature_scale:
                     tau[indices] += self._rotor_torques(leg, state, acceleration_in_world, None)
+                # Ramped in with the force: at first touch the leg still moves, and full
+                # damping towards the planted rates kicked it off the ground.
                 damping = (
-                    o.stance_slip_damping_rate_1_s
+                    ramps[side]
+                    * o.stance_slip_damping_rate_1_s
                     * o.armature_scale
-                    * (self._armature_kgm2[indices])
+                    * self._armature_kgm2[indices]
                 )
                 tau[indices] += slip_damping_torques_Nm(state, leg, dq[indices], damping)
+                if o.landing_hold and ramps[side] < 1.0:
+                    # The landing leg hands over from holding its sole on the ground.
+                    hold = self._hold_torques(leg, t, state, q, dq)
+                    tau[indices] = ramps[side] * tau[indices] + (1.0 - ramps[side]) * hold
             else:
                 tau[indices] = self._swing_torques(side, t, state, q, dq, acceleration_in_world)
             # The legs are not massless: each joint also holds the links beyond it.
@@ -392,6 +422,29 @@ class StabilisedController(Controller):
             q[indices],
             dq[indices],
             feedforward,
+        )
+
+    def _hold_torques(
+        self, leg: int, t: float, state: MeasuredState, q: FloatArray, dq: FloatArray
+    ) -> FloatArray:
+        """Swing PD holding a landed sole where it touched down (world-fixed), pressing it.
+
+        The held point goes on down at the touchdown speed to SOLE_PRESS_M below the
+        ground, so the leg keeps the sole loaded while the stance force ramps in.
+        """
+        indices = self._legs[leg]
+        hold = self._holds[leg].copy()
+        depth = self.options.touchdown_vertical_speed_m_s * (t - self._hold_since_s[leg])
+        hold[2] = max(hold[2] - depth, GROUND_HEIGHT_M - SOLE_PRESS_M)
+        return self._swings[leg].torques(
+            t,
+            self._dt_s,
+            hold,
+            self._iks[leg].chain.sole_rotation_in_body,
+            state.base_position_in_world,
+            state.base_rotation_in_world,
+            q[indices],
+            dq[indices],
         )
 
     # ------------------------------------------------------------------ arms

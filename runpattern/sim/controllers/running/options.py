@@ -100,9 +100,12 @@ class StabilisedOptions:
             shortfall (3.3 m/s commanded ran at 2.97 m/s with 1.0, 3.15 with 1.06).
         lateral_feedback_sign: +1 as derived; −1 flips the lateral velocity feedback.
         touchdown_relative_speed_ratio: Swing-foot horizontal velocity relative to
-            the pelvis at touchdown, as a multiple of the CoM velocity (−0.5: moving
-            backward at half the running speed).
+            the pelvis at touchdown, as a multiple of the CoM velocity (−1: at rest in
+            the world, matched to the ground; −0.5 left the foot at about 2 m/s
+            forward at 3 m/s running and every landing bounced).
         touchdown_vertical_speed_m_s: Downward swing-foot speed at touchdown in [m/s].
+        touchdown_approach_s: Time before the predicted touchdown in [s] from which the
+            swing foot descends straight at the touchdown speed.
         swing_descent_s: Time before touchdown at which the swing foot starts down in [s].
         swing_clearance_m: Swing-foot rise in [m]; None takes the pattern's swing height.
         min_swing_horizon_s: Shortest swing re-planning horizon in [s].
@@ -121,6 +124,12 @@ class StabilisedOptions:
             (``robot.armature_kgm2``) the simulated joints carry: 1 with the rotors
             modelled (``RunSettings.rotor_inertia``), 0 without them (which turns the
             three rotor parts off).
+        stance_force_ramp_s: Time in [s] over which the stance force and the slip
+            damping rise from 0 at the (confirmed) touchdown to their full value
+            (0: a step).
+        landing_hold: During that ramp, blend out the swing PD holding the sole
+            where it touched down (pressed into the ground), so the landing leg is
+            never left without stiffness while its force is small.
         stance_slip_damping_rate_1_s: Stance-leg damping towards the planted rates,
             per unit of armature, in [1/s] (D = rate·armature_scale·armature in
             [N·m·s/rad]; must stay below 1/dt). 0 turns it off.
@@ -142,9 +151,10 @@ class StabilisedOptions:
     torsion_radius_m: float = 0.05
     speed_scale: float = 1.06
     lateral_feedback_sign: float = 1.0
-    touchdown_relative_speed_ratio: float = -0.5
-    touchdown_vertical_speed_m_s: float = 0.3
-    swing_descent_s: float = 0.12
+    touchdown_relative_speed_ratio: float = -1.0
+    touchdown_vertical_speed_m_s: float = 0.2
+    touchdown_approach_s: float = 0.03
+    swing_descent_s: float = 0.15
     swing_clearance_m: float | None = None
     min_swing_horizon_s: float = 0.02
     lift_speed_m_s: float = 1.0
@@ -154,6 +164,8 @@ class StabilisedOptions:
     swing_rotor_feedforward: bool = True
     armature_scale: float = 1.0
     stance_slip_damping_rate_1_s: float = 250.0
+    stance_force_ramp_s: float = 0.02
+    landing_hold: bool = True
 
     def sole_limits(self) -> SoleLimits:
         """The sole limits the stance wrench is clipped to."""

@@ -30,9 +30,12 @@ from runpattern.side import Side
 from .estimate import MeasuredState
 from .phases import LegPhases
 
-__all__ = ["PlacementPlanner", "TouchdownPrediction", "predict_touchdown"]
+__all__ = ["GROUND_HEIGHT_M", "PlacementPlanner", "TouchdownPrediction", "predict_touchdown"]
 
 FloatArray = NDArray[np.float64]
+
+GROUND_HEIGHT_M = 0.0
+"""Height of the (flat) ground in the world in [m], where every foot is placed."""
 
 MIN_FLIGHT_S = 0.0
 """Shortest predicted remaining flight in [s] (the CoM already below touchdown height)."""
@@ -210,7 +213,7 @@ class PlacementPlanner:
         offsets = self.offsets_m(
             first.takeoff_velocity_in_world[:2], desired_speed_m_s, landing_side
         )
-        foot = np.array([com_td[0] - offsets[0], com_td[1] - offsets[1], 0.0])
+        foot = np.array([com_td[0] - offsets[0], com_td[1] - offsets[1], GROUND_HEIGHT_M])
         return TouchdownPrediction(
             first.time_to_touchdown_s + step_s, com_td, foot, first.takeoff_velocity_in_world
         )
@@ -227,7 +230,7 @@ class PlacementPlanner:
         com_td = com_in_world + mass_velocity_in_world * flight_s
         com_td[2] -= 0.5 * g * flight_s**2
         offsets = self.offsets_m(mass_velocity_in_world[:2], desired_speed_m_s, landing_side)
-        foot = np.array([com_td[0] - offsets[0], com_td[1] - offsets[1], 0.0])
+        foot = np.array([com_td[0] - offsets[0], com_td[1] - offsets[1], GROUND_HEIGHT_M])
         return TouchdownPrediction(flight_s, com_td, foot, mass_velocity_in_world.copy())
 
 

@@ -35,6 +35,7 @@ __all__ = [
     "pendulum_wrench",
     "rotor_torques_Nm",
     "slip_damping_torques_Nm",
+    "stance_ramp",
     "vertical_force_N",
 ]
 
@@ -93,6 +94,21 @@ def pendulum_wrench(
     force = clip_to_friction_cone(force, limits.friction_coefficient)
     made = foot_moment + np.cross(sole - state.com_in_world, force)
     return StanceWrench(force, foot_moment, moment_Nm - made)
+
+
+def stance_ramp(time_since_touchdown_s: float, ramp_s: float) -> float:
+    """Share in [0, 1] of the stance force and slip damping applied after touchdown.
+
+    Rises linearly from 0 at the touchdown to 1 after ``ramp_s`` [s] (0: at once),
+    so the stance leg takes over the load from the landing foot without a step.
+
+    Args:
+        time_since_touchdown_s: Time since the stance began in [s].
+        ramp_s: Duration of the ramp in [s].
+    """
+    if ramp_s <= 0.0:
+        return 1.0
+    return float(min(max(time_since_touchdown_s / ramp_s, 0.0), 1.0))
 
 
 def vertical_force_N(

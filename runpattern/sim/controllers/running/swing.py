@@ -26,12 +26,15 @@ from runpattern.kinematics.leg_ik import LegIK, axes_meet
 from .placement import TouchdownPrediction
 from .swing_planner import HermitePoint, advance
 
-__all__ = ["SwingLeg", "SwingSettings", "SwingTarget", "swing_target"]
+__all__ = ["SOLE_PRESS_M", "SwingLeg", "SwingSettings", "SwingTarget", "swing_target"]
 
 FloatArray = NDArray[np.float64]
 
 REACH_SHRINK = 0.97
 """Factor by which an unreachable target is pulled towards the hip per retry."""
+
+SOLE_PRESS_M = 0.005
+"""Depth in [m] below the planned touchdown height the sole reference descends to at most."""
 
 REACH_RETRIES = 20
 """Retries before an unreachable target falls back to the last solution."""
@@ -44,6 +47,9 @@ class SwingSettings:
     Attributes:
         clearance_m: Sole height to rise towards in [m].
         descent_s: Time before touchdown in [s] at which the sole turns to descend.
+        approach_s: Time before touchdown in [s] from which the sole moves in a
+            straight line at its touchdown velocity, horizontally and vertically
+            (so the lagging foot lands with it).
         touchdown_vertical_speed_m_s: Downward sole speed at touchdown in [m/s] (≥ 0).
         min_horizon_s: Shortest re-planning horizon in [s].
         relative_to_pelvis: Plan horizontally relative to the measured pelvis (else world).
@@ -56,6 +62,7 @@ class SwingSettings:
 
     clearance_m: float
     descent_s: float
+    approach_s: float
     touchdown_vertical_speed_m_s: float
     min_horizon_s: float
     relative_to_pelvis: bool
@@ -177,24 +184,34 @@ class SwingLeg:
         s = self.settings
         self._time_to_touchdown_s = target.time_to_touchdown_s
         end_velocity = target.relative_velocity_m_s if s.match_velocity else np.zeros(2)
+        end = target.foot_in_world[:2] - target.origin_at_touchdown_in_world[:2]
+        remaining = target.time_to_touchdown_s
+        if remaining > s.approach_s:
+            # To the approach point, from which the foot moves at its touchdown
+            # velocity (at rest in the world when matched to the ground).
+            end = end - end_velocity * s.approach_s
+            remaining -= s.approach_s
         self._horizontal = advance(
-            self._horizontal,
-            target.foot_in_world[:2] - target.origin_at_touchdown_in_world[:2],
-            end_velocity,
-            target.time_to_touchdown_s,
-            dt_s,
-            s.min_horizon_s,
+            self._horizontal, end, end_velocity, remaining, dt_s, s.min_horizon_s
         )
-        descending = target.time_to_touchdown_s <= s.descent_s
-        if descending:
-            # Past the predicted touchdown, keep going down at the touchdown speed.
-            overdue = max(s.min_horizon_s - target.time_to_touchdown_s, 0.0)
-            goal_velocity = -s.touchdown_vertical_speed_m_s
-            goal = target.foot_in_world[2] + goal_velocity * overdue
-            remaining = target.time_to_touchdown_s
-        else:
+        ground_m = float(target.foot_in_world[2])
+        speed = s.touchdown_vertical_speed_m_s
+        if target.time_to_touchdown_s > s.descent_s:
             goal, goal_velocity = s.clearance_m, 0.0
             remaining = target.time_to_touchdown_s - s.descent_s
+        elif target.time_to_touchdown_s > s.approach_s:
+            # Down to the approach point, reached at the touchdown speed.
+            goal, goal_velocity = ground_m + speed * s.approach_s, -speed
+            remaining = target.time_to_touchdown_s - s.approach_s
+        else:
+            # The approach: a straight line at the touchdown speed through the ground
+            # at the predicted touchdown, on past it only SOLE_PRESS_M into the ground,
+            # then held there (the foot stays matched to the ground until the stance
+            # is confirmed; before, the reference kept descending).
+            remaining = max(target.time_to_touchdown_s, s.min_horizon_s)
+            depth = speed * (remaining - target.time_to_touchdown_s)
+            goal_velocity = -speed if depth < SOLE_PRESS_M else 0.0
+            goal = ground_m - min(depth, SOLE_PRESS_M)
         self._vertical = advance(
             self._vertical,
             np.array([goal]),

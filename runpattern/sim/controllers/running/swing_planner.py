@@ -103,9 +103,11 @@ def advance(
 ) -> HermitePoint:
     """One step along the cubic from the current reference state to the target.
 
-    Past the target time (remaining_s ≤ min_remaining_s) the cubic is planned
-    over ``min_remaining_s`` instead, so the reference keeps moving towards the
-    target at its end velocity without an infinite acceleration.
+    Near or past the target time (remaining_s < min_remaining_s) the cubic is
+    planned over ``min_remaining_s`` instead, to the target moved on along its
+    end velocity by the difference, so the reference arrives with the end
+    velocity and keeps it (without the shift it slowed to rest at the target:
+    a landing foot kept the pelvis's speed instead of the ground's).
 
     Args:
         current: The reference state now.
@@ -119,10 +121,12 @@ def advance(
         The reference state dt_s later.
     """
     horizon = max(remaining_s, min_remaining_s)
+    late_s = horizon - max(remaining_s, 0.0) if remaining_s < min_remaining_s else 0.0
+    goal = np.asarray(target_m, dtype=float) + np.asarray(target_velocity_m_s) * late_s
     return hermite(
         current.position_m,
         current.velocity_m_s,
-        target_m,
+        goal,
         target_velocity_m_s,
         horizon,
         min(dt_s, horizon),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -69,8 +70,7 @@ def _controller(hopping, options=None):
     return StabilisedController(robot, solution, pattern, gains, options)
 
 
-@pytest.mark.parametrize("with_rotors", [True, False], ids=["rotors", "no_rotors"])
-def test_hops_in_place_without_falling(hopping, with_rotors: bool) -> None:
+def _hop(hopping, with_rotors: bool):
     from runpattern.sim.backend import robot_load_spec
     from runpattern.sim.controllers.running import StabilisedOptions
     from runpattern.sim.loop import simulate
@@ -93,6 +93,57 @@ def test_hops_in_place_without_falling(hopping, with_rotors: bool) -> None:
         result = simulate(backend, controller, references, duration_s=RUN_S)
     finally:
         backend.close()
+    return controller, result
+
+
+@pytest.fixture(scope="module")
+def hops(hopping):
+    """The hopping run with and without the simulated rotors, by ``with_rotors``."""
+    return {with_rotors: _hop(hopping, with_rotors) for with_rotors in (True, False)}
+
+
+def _contact_runs(in_contact: np.ndarray) -> list[tuple[int, int]]:
+    """[start, end) sample ranges where in_contact holds."""
+    edges = np.diff(np.concatenate(([0], in_contact.astype(int), [0])))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True))
+
+
+#: A sole carries more than this normal force [N] when it is on the ground.
+CONTACT_FORCE_N = 1.0
+#: An air gap shorter than this [s] after a landing is a bounce, not a flight.
+BOUNCE_GAP_S = 0.03
+#: The landing impact: the first 10 ms [s] of a stance ...
+IMPACT_WINDOW_S = 0.01
+#: ... peak at most this share of the rest of that stance's peak vertical force.
+IMPACT_PEAK_RATIO = 1.5
+
+
+@pytest.mark.parametrize("with_rotors", [True, False], ids=["rotors", "no_rotors"])
+def test_landings_stay_down_without_an_impact_spike(hops, with_rotors: bool) -> None:
+    """Every landing after the start: no air gap under 30 ms, no first-10-ms force spike."""
+    _, result = hops[with_rotors]
+    log = result.log[result.log["t"] > START_S]
+    dt_s = result.summary.dt_s
+    landings = 0
+    for side in ("left", "right"):
+        fz = log[f"fz_{side}"].to_numpy()
+        runs = _contact_runs(fz > CONTACT_FORCE_N)
+        # A run that started before the start time, or is cut by the end, is no landing.
+        runs = [(a, b) for a, b in runs if a > 0 and b < len(fz)]
+        for (_, end), (start, _) in itertools.pairwise(runs):
+            assert (start - end) * dt_s >= BOUNCE_GAP_S, f"{side} sole bounced"
+        window = round(IMPACT_WINDOW_S / dt_s)
+        for start, end in runs:
+            assert end - start > window, f"{side} contact of {(end - start) * dt_s} s"
+            impact, rest = fz[start : start + window].max(), fz[start + window : end].max()
+            assert impact <= IMPACT_PEAK_RATIO * rest
+            landings += 1
+    assert landings >= 3
+
+
+@pytest.mark.parametrize("with_rotors", [True, False], ids=["rotors", "no_rotors"])
+def test_hops_in_place_without_falling(hops, with_rotors: bool) -> None:
+    controller, result = hops[with_rotors]
     assert result.fall is None
     touchdowns = [e for e in controller.events if e[2] == "touchdown"]
     # 1.1 s of running after the start at 0.3 s a step: three touchdowns, each after a flight.

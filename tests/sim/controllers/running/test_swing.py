@@ -71,6 +71,7 @@ def _swing(ik, lift_speed_m_s: float = 1.0, min_horizon_s: float = 0.02) -> Swin
     settings = SwingSettings(
         clearance_m=0.1,
         descent_s=0.12,
+        approach_s=0.03,
         touchdown_vertical_speed_m_s=0.3,
         min_horizon_s=min_horizon_s,
         relative_to_pelvis=True,
