@@ -166,9 +166,6 @@ class StabilisedSpec(_StrictModel):
     arm_swing: Literal["eq24", "hip_difference", "off"] = Field(
         _STABILISED.arm_swing.value, description="arm counter-swing law"
     )
-    arm_swing_scale: float = Field(
-        _STABILISED.arm_swing_scale, description="factor on gait.arm_swing_gain (eq. 24)"
-    )
     speed_scale: float = Field(
         _STABILISED.speed_scale, gt=0.0, description="factor on the commanded speed"
     )
@@ -256,7 +253,6 @@ class SimSpec(_StrictModel):
             swing_velocity_matching=switches.swing_velocity_matching,
             gain_ramp_s=switches.gain_ramp,
             arm_swing=ArmSwingMode(switches.arm_swing),
-            arm_swing_scale=switches.arm_swing_scale,
             speed_scale=switches.speed_scale,
             friction_coefficient=self.friction,
             armature_scale=1.0 if self.rotor_inertia else 0.0,

@@ -156,3 +156,10 @@ class ArmSwingTable:
     def angle_rad(self, wrist_x_m: float) -> float:
         """Swing-joint angle in [rad] for a wrist displacement in [m], clipped to the reach."""
         return float(np.interp(wrist_x_m, self.displacement_m, self.angle_rad_table))
+
+    def rate_rad_per_m(self, wrist_x_m: float) -> float:
+        """dθ/dx in [rad/m] of the tabulated angle at a wrist displacement; 0 beyond the reach."""
+        if not self.displacement_m[0] <= wrist_x_m <= self.displacement_m[-1]:
+            return 0.0
+        slope = np.gradient(self.angle_rad_table, self.displacement_m)
+        return float(np.interp(wrist_x_m, self.displacement_m, slope))

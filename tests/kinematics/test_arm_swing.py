@@ -53,3 +53,17 @@ def test_tabulated_arm_swing_matches_eq_24(hrp1: RobotModel) -> None:
     # Beyond the reach the angle is held at the reach's end, not extrapolated.
     assert table.angle_rad(10.0) == pytest.approx(table.angle_rad_table[-1])
     assert table.nominal_rad == arm.nominal_angle_rad
+
+
+def test_tabulated_rate_is_the_derivative_of_eq_24(hrp1: RobotModel) -> None:
+    """dθ/dx of the table against central differences of the closed-form solve."""
+    from runpattern.kinematics.arm_swing import ArmSwingTable
+
+    arm = ArmSwing.from_robot(hrp1, "left", WholeBodyKinematics(hrp1).nominal_rad)
+    table = ArmSwingTable.from_arm(arm)
+    step_m = 1e-6
+    for x in np.linspace(-0.2, 0.2, 5):
+        ahead, behind = arm.swing_angles_rad(np.array([x + step_m, x - step_m]), np.zeros(2))
+        # Interpolated gradient of a 401-point table: within 1 % of the derivative [rad/m].
+        assert table.rate_rad_per_m(x) == pytest.approx((ahead - behind) / (2 * step_m), rel=1e-2)
+    assert table.rate_rad_per_m(10.0) == 0.0

@@ -36,7 +36,13 @@ from .paper import PaperPDController
 from .running import RUNNING_GAINS_BY_ROLE, StabilisedController
 from .walking import LegJoints, WalkStabiliser
 
-__all__ = ["ControllerInputs", "build_controller", "controller_gains", "uses_walk_stabiliser"]
+__all__ = [
+    "ControllerInputs",
+    "build_controller",
+    "controller_gains",
+    "overridden_joints",
+    "uses_walk_stabiliser",
+]
 
 
 @dataclass(frozen=True)
@@ -84,6 +90,25 @@ def controller_gains(
     return resolve_gains(joint_roles, table, settings.gains)
 
 
+def overridden_joints(
+    joint_roles: Mapping[str, str],
+    gains_by_role: Mapping[str, PDGain],
+    overrides: Mapping[str, PDGain],
+) -> frozenset[str]:
+    """The joints whose gains an override decides in :func:`~.gains.resolve_gains`.
+
+    A joint named by an override, or whose role's longest matching key (among the
+    table's and the overrides') is an override's.
+    """
+    keys = sorted({*gains_by_role, *overrides}, key=len, reverse=True)
+    chosen = set()
+    for name, role in joint_roles.items():
+        match = next((key for key in keys if key in role.lower()), None)
+        if name in overrides or (match is not None and match in overrides):
+            chosen.add(name)
+    return frozenset(chosen)
+
+
 def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> Controller:
     """The controller of the settings for the inputs' gait (see the module's table).
 
@@ -97,7 +122,14 @@ def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> 
         if inputs.running is None:
             raise SimulationError("the stabilised running controller needs the running solution")
         return StabilisedController(
-            inputs.robot, inputs.running, inputs.pattern, gains, settings.stabilised
+            inputs.robot,
+            inputs.running,
+            inputs.pattern,
+            gains,
+            settings.stabilised,
+            fixed_gain_joints=overridden_joints(
+                inputs.joint_roles, RUNNING_GAINS_BY_ROLE, settings.gains
+            ),
         )
     legs = None
     if settings.landing_modification and gait is GaitKind.RUN:

@@ -132,7 +132,43 @@ def test_without_overrides_each_controller_keeps_its_own_table(robot, run_inputs
         build_controller(ControllerSettings(ControllerKind.STABILISED), run_inputs), refs
     )
     assert paper[0][i] == DEFAULT_GAINS_BY_ROLE["shoulder"].kp_Nm_rad
-    assert running[0][i] == LIGHT_JOINT_GAINS["shoulder_yaw"].kp_Nm_rad
+    # The stabilised run derives the arms' gains from their inertia (rotors included).
+    from runpattern.sim.controllers.running.arm_gains import (
+        ARM_BANDWIDTH_PER_STRIDE,
+        arm_inertias_kgm2,
+        stride_angular_frequency_rad_s,
+    )
+
+    problem = run_inputs.running.problem
+    omega = ARM_BANDWIDTH_PER_STRIDE * stride_angular_frequency_rad_s(
+        problem.support_time_s, problem.flight_time_s
+    )
+    from runpattern.sim.controllers.running.controller import (
+        JOINT_LIMIT_MARGIN_RAD,
+        POSTURE_LIMIT_MARGIN_RAD,
+    )
+
+    # At the posture the controller holds: the references' first sample, off the stops.
+    order = np.argsort([robot.joint_index(name) for name in refs.joint_names])
+    margin = JOINT_LIMIT_MARGIN_RAD + POSTURE_LIMIT_MARGIN_RAD
+    posture = np.clip(
+        refs.q_ref_rad[0][order],
+        robot.lower_limits_rad + margin,
+        robot.upper_limits_rad - margin,
+    )
+    inertia = arm_inertias_kgm2(robot, posture, ["l_shoulder_yaw"])
+    assert running[0][i] == pytest.approx(inertia["l_shoulder_yaw"] * omega**2, rel=1e-9)
+    assert running[0][i] != LIGHT_JOINT_GAINS["shoulder_yaw"].kp_Nm_rad
+
+
+def test_a_user_gain_on_an_arm_joint_wins_over_the_derived_one(robot, run_inputs) -> None:
+    refs = _references(robot)
+    i = list(refs.joint_names).index("l_shoulder_yaw")
+    settings = ControllerSettings(
+        ControllerKind.STABILISED, gains={"shoulder_yaw": PDGain(7.0, 0.7)}
+    )
+    kp, kv = _gains_after_reset(build_controller(settings, run_inputs), refs)
+    assert (kp[i], kv[i]) == (7.0, 0.7)
 
 
 def test_what_a_controller_cannot_be_built_on_is_refused(run_inputs, walk_inputs) -> None:

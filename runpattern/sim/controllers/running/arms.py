@@ -3,7 +3,8 @@
 By eq. 24 (wrist x = k_arm · foot x, both relative to the waist, the paper),
 looked up in a table tabulated once per run
 (:class:`~runpattern.kinematics.arm_swing.ArmSwingTable`), or by shoulder
-pitch = gain × (other hip pitch − own hip pitch).
+pitch = gain × (other hip pitch − own hip pitch). Each target comes with its
+rate, so the controller can feed it forward instead of leaving the PD to chase it.
 """
 
 from __future__ import annotations
@@ -19,12 +20,30 @@ from runpattern.kinematics.arm_swing import ArmSwingTable
 from .estimate import MeasuredState
 from .options import ArmSwingMode
 
-__all__ = ["ArmCounterSwing"]
+__all__ = ["ARM_ACCELERATION_FILTER_S", "ArmCounterSwing", "ArmTarget"]
 
 FloatArray = NDArray[np.float64]
 
+ARM_ACCELERATION_FILTER_S = 0.01
+"""Time constant in [s] of the low-pass on the arm targets' differentiated rate."""
+
 HIP_PITCH_IN_LEG = 2
 """Place of the hip pitch joint in a leg's kinematic order (hip yaw, roll, pitch, ...)."""
+
+
+@dataclass(frozen=True)
+class ArmTarget:
+    """Target of one arm's swing joint.
+
+    Attributes:
+        joint: Index of the joint in the controller's joint order.
+        angle_rad: Target angle in [rad].
+        rate_rad_s: Its rate in [rad/s] (eq. 24 differentiated along the measured motion).
+    """
+
+    joint: int
+    angle_rad: float
+    rate_rad_s: float
 
 
 @dataclass(frozen=True)
@@ -35,7 +54,7 @@ class ArmCounterSwing:
         mode: The counter-swing law.
         joints: Index of each arm's swing joint in the controller's joint order.
         tables: Each arm's eq. 24 table.
-        k_arm: Eq. 24's gain as applied (the spec's k_arm times its scale).
+        k_arm: Eq. 24's gain, the spec's ``gait.arm_swing_gain`` (no hidden factor).
         hip_gain: Shoulder pitch per hip-pitch difference (dimensionless).
     """
 
@@ -45,27 +64,33 @@ class ArmCounterSwing:
     k_arm: float
     hip_gain: float
 
-    def set_targets(
+    def targets(
         self,
         state: MeasuredState,
         q: FloatArray,
+        dq: FloatArray,
         legs: Sequence[NDArray[np.int64]],
-        target: FloatArray,
-    ) -> None:
-        """Write the swing joints' targets in [rad] into ``target`` (joint order).
+    ) -> list[ArmTarget]:
+        """The swing joints' targets and their rates, (left, right).
 
         Args:
-            state: The measured state (sole and base positions).
+            state: The measured state (sole and base positions and velocities).
             q: Joint positions (n,) in [rad].
+            dq: Joint rates (n,) in [rad/s].
             legs: Joint indices of the (left, right) leg, in kinematic order.
-            target: Joint targets (n,) in [rad], changed in place.
         """
+        targets = []
         for leg, (joint, table) in enumerate(zip(self.joints, self.tables, strict=True)):
             if self.mode is ArmSwingMode.EQ24:
                 # eq. 24: wrist x = k_arm · foot x, both relative to the waist.
                 foot_x = state.sole_position_in_world[leg, 0] - state.base_position_in_world[0]
-                target[joint] = table.angle_rad(self.k_arm * foot_x)
+                foot_vx = state.sole_velocity_in_world[leg, 0] - state.base_velocity_in_world[0]
+                wrist_x = self.k_arm * foot_x
+                rate = table.rate_rad_per_m(wrist_x) * self.k_arm * foot_vx
+                targets.append(ArmTarget(joint, table.angle_rad(wrist_x), rate))
             elif self.mode is ArmSwingMode.HIP_DIFFERENCE:
-                own = q[legs[leg][HIP_PITCH_IN_LEG]]
-                other = q[legs[1 - leg][HIP_PITCH_IN_LEG]]
-                target[joint] = table.nominal_rad + self.hip_gain * (other - own)
+                own, other = legs[leg][HIP_PITCH_IN_LEG], legs[1 - leg][HIP_PITCH_IN_LEG]
+                angle = table.nominal_rad + self.hip_gain * (q[other] - q[own])
+                rate = self.hip_gain * (dq[other] - dq[own])
+                targets.append(ArmTarget(joint, angle, rate))
+        return targets

@@ -131,6 +131,10 @@ class StateEstimator:
         v[BASE_NV + self.to_model] = dq_rad_s
         return q, v
 
+    def frame_position_in_world(self, frame_id: int) -> FloatArray:
+        """A frame's origin (3,) in [m] at the state of the last :meth:`measure`."""
+        return np.array(self._data.oMf[frame_id].translation, dtype=float)
+
     def measure(self, base: BaseState, q_rad: FloatArray, dq_rad_s: FloatArray) -> MeasuredState:
         """Run the kinematics once and collect the controller's quantities."""
         pin, model, data = self._pin, self.robot.model, self._data

@@ -26,9 +26,9 @@ __all__ = [
 
 LIGHT_JOINT_GAINS: Mapping[str, PDGain] = MappingProxyType(
     {
-        # kv·dt must stay well under each joint's own inertia I (docs/controller.md):
-        # about the upper arm's axis I ≈ 5e-3 kg·m², about the wrist axes 5e-4 to
-        # 4e-3, the finger 2.5e-4; pybullet has no rotor inertia to add to them.
+        # kv·dt must stay well under each joint's own inertia I (docs/controller.md).
+        # The arms a robot.yaml describes get gains from their inertia instead
+        # (rotors included, :mod:`.arm_gains`); these hold the others.
         "shoulder_yaw": PDGain(50.0, 0.5),
         "wrist": PDGain(5.0, 0.05),
         "gripper": PDGain(2.0, 0.02),
@@ -88,8 +88,6 @@ class StabilisedOptions:
             moving backward relative to the body (else rest to rest).
         gain_ramp_s: Swing gain ramp after liftoff in [s] (0 for none).
         arm_swing: Arm counter-swing law.
-        arm_swing_scale: Factor on eq. 24's k_arm (1: the spec's gain; 1.5 halved the
-            heading swing on the HRP1 model).
         friction_coefficient: Ground friction the controller assumes (dimensionless).
         friction_margin: Share of it the controller uses (dimensionless, ≤ 1).
         sole_margin: Share of the sole's half sizes the centre of pressure may use.
@@ -142,7 +140,6 @@ class StabilisedOptions:
     swing_velocity_matching: bool = True
     gain_ramp_s: float = 0.02
     arm_swing: ArmSwingMode = ArmSwingMode.EQ24
-    arm_swing_scale: float = 1.5
     friction_coefficient: float = DEFAULT_LATERAL_FRICTION
     friction_margin: float = 0.8
     sole_margin: float = 0.8

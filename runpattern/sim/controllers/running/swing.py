@@ -98,6 +98,8 @@ class SwingLeg:
         settings: Path shape and gain ramp.
         kp_Nm_rad: Leg joint stiffness (n_leg,) in [N·m/rad].
         kv_Nms_rad: Leg joint damping (n_leg,) in [N·m·s/rad].
+        lower_rad: Least joint target (n_leg,) in [rad]; None: the IK's own.
+        upper_rad: Greatest joint target (n_leg,) in [rad]; None: the IK's own.
     """
 
     def __init__(
@@ -106,8 +108,12 @@ class SwingLeg:
         settings: SwingSettings,
         kp_Nm_rad: FloatArray,
         kv_Nms_rad: FloatArray,
+        lower_rad: FloatArray | None = None,
+        upper_rad: FloatArray | None = None,
     ) -> None:
         self.ik = ik
+        self._lower_rad = lower_rad
+        self._upper_rad = upper_rad
         self.settings = settings
         self.kp_Nm_rad = kp_Nm_rad
         self.kv_Nms_rad = kv_Nms_rad
@@ -260,6 +266,8 @@ class SwingLeg:
         position = base_rotation_in_world.T @ (sole_target_in_world - base_position_in_world)
         rotation = base_rotation_in_world.T @ sole_rotation_in_world
         q_ref = self._solve(position, rotation, time_s)
+        if self._lower_rad is not None or self._upper_rad is not None:
+            q_ref = np.clip(q_ref, self._lower_rad, self._upper_rad)
         if feedforward_Nm is None:
             feedforward_Nm = np.zeros_like(q_ref)
         dq_ref = (q_ref - self._q_ref) / dt_s

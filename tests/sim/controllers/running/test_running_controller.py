@@ -207,3 +207,28 @@ def test_slip_damping_acts_only_on_the_sole_motion(hopping) -> None:
     # A slipping sole: −rate·armature·(q̇ − q̇_planted), which takes power out.
     np.testing.assert_allclose(torque, -damping * slip, rtol=1e-9)
     assert torque @ slip < 0.0
+
+
+def test_arm_swing_gain_is_the_spec_gain_and_is_measured(hops, hopping) -> None:
+    """Eq. 24's k_arm as commanded is the problem's, with no factor; the realised is reported."""
+    controller, _ = hops[True]
+    diagnostics = controller.diagnostics(START_S)
+    assert diagnostics["arm_swing_gain_commanded"] == hopping[1].problem.arm_swing_gain
+    assert np.isfinite(diagnostics["arm_swing_gain_realised"])
+
+
+#: Least distance [rad] of a leg or arm joint from its URDF limits while running.
+LIMIT_MARGIN_RAD = 0.02
+
+
+def test_arm_joints_stay_off_their_stops(hops, hopping) -> None:
+    """Posture and eq. 24 targets are clamped inside the limits: no arm joint on a stop."""
+    robot = hopping[0]
+    _, result = hops[True]
+    log = result.log[result.log["t"] > START_S]
+    for arm in robot.description.arms or ():
+        for name in arm.joint_names:
+            i = robot.joint_index(name)
+            q = log[f"q_{name}"].to_numpy()
+            assert np.min(q - robot.lower_limits_rad[i]) >= LIMIT_MARGIN_RAD, name
+            assert np.min(robot.upper_limits_rad[i] - q) >= LIMIT_MARGIN_RAD, name
