@@ -24,7 +24,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
-from runpattern.kinematics.arm_swing import ArmSwing, ArmSwingTable
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
 from runpattern.pattern.running import RunningSolution
 from runpattern.pattern.trajectory import Pattern
@@ -34,15 +33,8 @@ from runpattern.side import SIDES, Side
 from ...backend import BaseState, FootContacts
 from ..base import Controller, JointReferences
 from ..gains import PDGain
-from .arm_gains import (
-    ARM_BANDWIDTH_PER_STRIDE,
-    arm_gains,
-    arm_inertias_kgm2,
-    stride_angular_frequency_rad_s,
-)
-from .arms import ARM_ACCELERATION_FILTER_S, ArmCounterSwing
 from .estimate import MeasuredState, StateEstimator
-from .options import ArmSwingMode, StabilisedGains, StabilisedOptions
+from .options import StabilisedGains, StabilisedOptions
 from .phases import LegMode, LegPhases, TouchdownDetector
 from .placement import GROUND_HEIGHT_M, PlacementPlanner, predict_touchdown
 from .stance import (
@@ -55,6 +47,7 @@ from .stance import (
 )
 from .stance_force import StanceWrench, joint_torques_from_wrench
 from .swing import SOLE_PRESS_M, SwingLeg, SwingSettings, SwingTarget, swing_target
+from .upper_body import UpperBodyLimits, build_upper_body
 
 __all__ = [
     "GRID_TOLERANCE_S",
@@ -164,8 +157,6 @@ class StabilisedController(Controller):
             self._lower_rad + POSTURE_LIMIT_MARGIN_RAD,
             self._upper_rad - POSTURE_LIMIT_MARGIN_RAD,
         )
-        self._arm_inertia_kgm2 = np.zeros(len(self._names))
-        self._set_arm_gains(dt_s)
         self._q_ref = references.q_ref_rad
         self._dq_ref = references.dq_ref_rad_s
         self._legs = self._estimator.leg_array_indices
@@ -174,15 +165,19 @@ class StabilisedController(Controller):
         self._swings = tuple(
             self._make_swing(indices, ik) for indices, ik in zip(self._legs, self._iks, strict=True)
         )
-        self._arms = self._make_arms()
-        self._wrist_frames = tuple(
-            self.robot.frame_id(self.robot.wrist_frame(side.value))
-            for side in SIDES
-            if self._arms is not None
+        self._upper_body = build_upper_body(
+            self.robot,
+            self._estimator,
+            self._others,
+            UpperBodyLimits(self._posture, self._lower_rad, self._upper_rad),
+            self.solution.problem,
+            self.options,
+            self.gains.arm_hip_gain,
+            self.fixed_gain_joints,
+            dt_s,
+            self._kp,
+            self._kv,
         )
-        self._arm_rate_rad_s = np.zeros(len(self._names))
-        self._arm_acceleration_rad_s2 = np.zeros(len(self._names))
-        self._arm_record: list[tuple[float, float, float, float, float]] = []
         self.phases = LegPhases()
         self._detectors = tuple(TouchdownDetector() for _ in SIDES)
         self._holds = [np.zeros(3) for _ in SIDES]
@@ -220,44 +215,6 @@ class StabilisedController(Controller):
             self._upper_rad[indices],
         )
 
-    def _inside_limits(self, angles_rad: FloatArray) -> FloatArray:
-        """Angles clamped JOINT_LIMIT_MARGIN_RAD inside each joint's limits (joint order)."""
-        return np.asarray(np.clip(angles_rad, self._lower_rad, self._upper_rad), dtype=float)
-
-    def _set_arm_gains(self, dt_s: float) -> None:
-        """Arm joints not set by the user: gains from their inertia (:mod:`.arm_gains`)."""
-        arms = self.robot.description.arms
-        if arms is None:
-            return
-        names = [n for arm in arms for n in arm.joint_names if n in self._names]
-        posture = self._posture[self._estimator.to_model.argsort()]
-        inertias = arm_inertias_kgm2(self.robot, posture, names, self.options.armature_scale)
-        p = self.solution.problem
-        omega = ARM_BANDWIDTH_PER_STRIDE * stride_angular_frequency_rad_s(
-            p.support_time_s, p.flight_time_s
-        )
-        derived = arm_gains(inertias, omega, dt_s)
-        for name, gain in derived.items():
-            i = self._names.index(name)
-            self._arm_inertia_kgm2[i] = inertias[name]
-            if name not in self.fixed_gain_joints:
-                self._kp[i], self._kv[i] = gain.kp_Nm_rad, gain.kv_Nms_rad
-
-    def _make_arms(self) -> ArmCounterSwing | None:
-        """The arms' counter-swing, or None (no arms described, or switched off)."""
-        if self.robot.description.arms is None or self.options.arm_swing is ArmSwingMode.OFF:
-            return None
-        nominal = self._posture[self._estimator.to_model.argsort()]
-        to_array = {int(m): i for i, m in enumerate(self._estimator.to_model)}
-        arms = [ArmSwing.from_robot(self.robot, side.value, nominal) for side in SIDES]
-        return ArmCounterSwing(
-            self.options.arm_swing,
-            tuple(to_array[arm.joint_index] for arm in arms),
-            tuple(ArmSwingTable.from_arm(arm) for arm in arms),
-            self.solution.problem.arm_swing_gain,
-            self.gains.arm_hip_gain,
-        )
-
     # ------------------------------------------------------------------ step
 
     def torques(
@@ -270,7 +227,6 @@ class StabilisedController(Controller):
     ) -> FloatArray:
         """Joint torques (n,) in [N·m] for the coming step."""
         state = self._estimator.measure(base_state, q, dq)
-        self._time_s = t
         tau = np.zeros(len(self._names))
         start_s = self.solution.problem.start_time_s
         if t < start_s - 0.5 * self._dt_s:
@@ -280,7 +236,9 @@ class StabilisedController(Controller):
                 self._begin_running(t, state, q)
             self._update_phases(t, state, q, contacts)
             self._single_support(t, state, q, dq, tau)
-        self._arm_torques(state, q, dq, tau)
+        tau[self._others] = self._upper_body.torques(
+            t, state, q, dq, self._legs, self._kp, self._kv, self.phases.started
+        )
         return tau
 
     # ------------------------------------------------------------------ phases
@@ -519,66 +477,8 @@ class StabilisedController(Controller):
             dq[indices],
         )
 
-    # ------------------------------------------------------------------ arms
-
-    def _arm_torques(
-        self, state: MeasuredState, q: FloatArray, dq: FloatArray, tau: FloatArray
-    ) -> None:
-        """Arms and other upper-body joints: PD on the posture or eq. 24, target fed forward.
-
-        τ = kp (θ_d − θ) + kv (θ̇_d − θ̇) + I·θ̈_d + g(q): the target's rate and
-        acceleration (I the joint's inertia, rotor included) and the joint's gravity
-        are fed forward, so the PD only corrects.
-        """
-        target = self._posture.copy()
-        rate = np.zeros(len(self._names))
-        if self._arms is not None and self.phases.started:
-            for arm in self._arms.targets(state, q, dq, self._legs):
-                target[arm.joint], rate[arm.joint] = arm.angle_rad, arm.rate_rad_s
-            self._record_arm_swing(state)
-        clamped = self._inside_limits(target)
-        rate[clamped != target] = 0.0
-        # θ̈_d by a filtered difference of θ̇_d (the measured foot motion is not smooth).
-        raw = (rate - self._arm_rate_rad_s) / self._dt_s
-        share = self._dt_s / (ARM_ACCELERATION_FILTER_S + self._dt_s)
-        self._arm_acceleration_rad_s2 += share * (raw - self._arm_acceleration_rad_s2)
-        self._arm_rate_rad_s = rate
-        others = self._others
-        tau[others] = (
-            self._kp[others] * (clamped[others] - q[others])
-            + self._kv[others] * (rate[others] - dq[others])
-            + self._arm_inertia_kgm2[others] * self._arm_acceleration_rad_s2[others]
-            + state.gravity_torques_Nm[others]
-        )
-
     # ------------------------------------------------------------------ diagnostics
 
-    def _record_arm_swing(self, state: MeasuredState) -> None:
-        """Foot and wrist x relative to the waist, both sides, for the realised k_arm."""
-        base_x = float(state.base_position_in_world[0])
-        wrists = [
-            self._estimator.frame_position_in_world(frame)[0] - base_x
-            for frame in self._wrist_frames
-        ]
-        feet = state.sole_position_in_world[:, 0] - base_x
-        self._arm_record.append((self._time_s, feet[0], wrists[0], feet[1], wrists[1]))
-
     def diagnostics(self, since_s: float = 0.0) -> dict[str, float]:
-        """Eq. 24's gain as commanded and as realised from ``since_s`` [s] on.
-
-        Realised: the least-squares slope of the measured wrist x on the measured
-        foot x, both relative to the waist (eq. 24's definition), per side and
-        their mean (dimensionless). Empty without eq. 24 arms or samples.
-        """
-        if self._arms is None or self._arms.mode is not ArmSwingMode.EQ24:
-            return {}
-        record = np.array([r for r in self._arm_record if r[0] >= since_s])
-        if record.shape[0] < 2:
-            return {}
-        slopes = [float(np.polyfit(record[:, c], record[:, c + 1], 1)[0]) for c in (1, 3)]
-        return {
-            "arm_swing_gain_commanded": self._arms.k_arm,
-            "arm_swing_gain_realised": float(np.mean(slopes)),
-            "arm_swing_gain_realised_left": slopes[0],
-            "arm_swing_gain_realised_right": slopes[1],
-        }
+        """Eq. 24's k_arm commanded and realised from ``since_s`` [s] on (:class:`.UpperBody`)."""
+        return self._upper_body.diagnostics(since_s)

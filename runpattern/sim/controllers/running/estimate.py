@@ -101,6 +101,7 @@ class StateEstimator:
             )
         self._pin: Any = import_pinocchio()
         self.robot = robot
+        self.joint_names = joint_names
         self._data = robot.model.createData()
         # to_model[i]: pinocchio index of array joint i.
         self.to_model = np.array([robot.joint_index(n) for n in joint_names])
