@@ -222,3 +222,12 @@ class Controller(abc.ABC):
             base_state: Measured base state.
             contacts: Measured foot contacts.
         """
+
+    def diagnostics(self, since_s: float = 0.0) -> dict[str, float]:
+        """Numbers the controller measured about itself from ``since_s`` [s] on, for the summary.
+
+        None by default; the stabilised running controller gives eq. 24's k_arm as
+        commanded and as realised (``arm_swing_gain_commanded``,
+        ``arm_swing_gain_realised``, and per side).
+        """
+        return {}
