@@ -24,7 +24,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
-from runpattern.kinematics.arm_swing import ArmSwing, ArmSwingTable
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
 from runpattern.pattern.running import RunningSolution
 from runpattern.pattern.trajectory import Pattern
@@ -34,27 +33,39 @@ from runpattern.side import SIDES, Side
 from ...backend import BaseState, FootContacts
 from ..base import Controller, JointReferences
 from ..gains import PDGain
-from .arms import ArmCounterSwing
 from .estimate import MeasuredState, StateEstimator
-from .options import ArmSwingMode, StabilisedGains, StabilisedOptions
-from .phases import LegMode, LegPhases, is_touchdown
-from .placement import PlacementPlanner, predict_touchdown
+from .options import StabilisedGains, StabilisedOptions
+from .phases import LegMode, LegPhases, TouchdownDetector
+from .placement import GROUND_HEIGHT_M, PlacementPlanner, predict_touchdown
 from .stance import (
     attitude_moment_Nm,
     pendulum_wrench,
     rotor_torques_Nm,
     slip_damping_torques_Nm,
+    stance_ramp,
     vertical_force_N,
 )
 from .stance_force import StanceWrench, joint_torques_from_wrench
-from .swing import SwingLeg, SwingSettings, SwingTarget, swing_target
+from .swing import SOLE_PRESS_M, SwingLeg, SwingSettings, SwingTarget, swing_target
+from .upper_body import UpperBodyLimits, build_upper_body
 
-__all__ = ["GRID_TOLERANCE_S", "StabilisedController"]
+__all__ = [
+    "GRID_TOLERANCE_S",
+    "JOINT_LIMIT_MARGIN_RAD",
+    "POSTURE_LIMIT_MARGIN_RAD",
+    "StabilisedController",
+]
 
 FloatArray = NDArray[np.float64]
 
 GRID_TOLERANCE_S = 1e-12
 """Largest difference in [s] between the references' period and the control step."""
+
+JOINT_LIMIT_MARGIN_RAD = 0.02
+"""Least distance in [rad] of every joint target (swing legs, arms, posture) from its limits."""
+
+POSTURE_LIMIT_MARGIN_RAD = 0.08
+"""Further distance in [rad] of a held (posture) target from its limits."""
 
 
 class StabilisedController(Controller):
@@ -69,6 +80,9 @@ class StabilisedController(Controller):
             on :data:`~.options.RUNNING_GAINS_BY_ROLE`.
         options: Switches and settings.
         gains: Height and attitude gains.
+        fixed_gain_joints: Joints whose ``joint_gains`` were set by the user (``sim.gains``):
+            the arm joints among them keep those gains; every other arm joint gets
+            gains from its inertia (:mod:`.arm_gains`).
     """
 
     name = "stabilised"
@@ -81,6 +95,7 @@ class StabilisedController(Controller):
         joint_gains: Mapping[str, PDGain],
         options: StabilisedOptions | None = None,
         gains: StabilisedGains | None = None,
+        fixed_gain_joints: frozenset[str] = frozenset(),
     ) -> None:
         self.robot = robot
         self.solution = solution
@@ -88,6 +103,7 @@ class StabilisedController(Controller):
         self.joint_gains: Mapping[str, PDGain] = dict(joint_gains)
         self.options = options or StabilisedOptions()
         self.gains = gains or StabilisedGains()
+        self.fixed_gain_joints = fixed_gain_joints
         self._mass_kg = robot.total_mass_kg
         self._offset_m = robot.description.pendulum.height_offset_m
         self._limits = self.options.sole_limits()
@@ -131,7 +147,16 @@ class StabilisedController(Controller):
         self._kp = np.array([self.joint_gains[name].kp_Nm_rad for name in self._names])
         self._kv = np.array([self.joint_gains[name].kv_Nms_rad for name in self._names])
         self._armature_kgm2 = self.robot.armature_kgm2[self._estimator.to_model]
-        self._posture = references.q_ref_rad[0].copy()
+        to_model = self._estimator.to_model
+        self._lower_rad = self.robot.lower_limits_rad[to_model] + JOINT_LIMIT_MARGIN_RAD
+        self._upper_rad = self.robot.upper_limits_rad[to_model] - JOINT_LIMIT_MARGIN_RAD
+        # Held joints well inside their limits (grippers and elbows rest on a stop at 0
+        # in the references; 0.02 rad inside, the swinging arm still pushed them onto it).
+        self._posture = np.clip(
+            references.q_ref_rad[0],
+            self._lower_rad + POSTURE_LIMIT_MARGIN_RAD,
+            self._upper_rad - POSTURE_LIMIT_MARGIN_RAD,
+        )
         self._q_ref = references.q_ref_rad
         self._dq_ref = references.dq_ref_rad_s
         self._legs = self._estimator.leg_array_indices
@@ -140,8 +165,23 @@ class StabilisedController(Controller):
         self._swings = tuple(
             self._make_swing(indices, ik) for indices, ik in zip(self._legs, self._iks, strict=True)
         )
-        self._arms = self._make_arms()
+        self._upper_body = build_upper_body(
+            self.robot,
+            self._estimator,
+            self._others,
+            UpperBodyLimits(self._posture, self._lower_rad, self._upper_rad),
+            self.solution.problem,
+            self.options,
+            self.gains.arm_hip_gain,
+            self.fixed_gain_joints,
+            dt_s,
+            self._kp,
+            self._kv,
+        )
         self.phases = LegPhases()
+        self._detectors = tuple(TouchdownDetector() for _ in SIDES)
+        self._holds = [np.zeros(3) for _ in SIDES]
+        self._hold_since_s = [0.0 for _ in SIDES]
         self._planner = PlacementPlanner(
             self.solution,
             self._offset_m,
@@ -158,6 +198,7 @@ class StabilisedController(Controller):
         settings = SwingSettings(
             clearance_m=clearance,
             descent_s=o.swing_descent_s,
+            approach_s=o.touchdown_approach_s,
             touchdown_vertical_speed_m_s=o.touchdown_vertical_speed_m_s,
             min_horizon_s=o.min_swing_horizon_s,
             relative_to_pelvis=o.swing_relative_to_pelvis,
@@ -165,21 +206,13 @@ class StabilisedController(Controller):
             gain_ramp_s=o.gain_ramp_s,
             lift_speed_m_s=o.lift_speed_m_s,
         )
-        return SwingLeg(ik, settings, self._kp[indices], self._kv[indices])
-
-    def _make_arms(self) -> ArmCounterSwing | None:
-        """The arms' counter-swing, or None (no arms described, or switched off)."""
-        if self.robot.description.arms is None or self.options.arm_swing is ArmSwingMode.OFF:
-            return None
-        nominal = self._posture[self._estimator.to_model.argsort()]
-        to_array = {int(m): i for i, m in enumerate(self._estimator.to_model)}
-        arms = [ArmSwing.from_robot(self.robot, side.value, nominal) for side in SIDES]
-        return ArmCounterSwing(
-            self.options.arm_swing,
-            tuple(to_array[arm.joint_index] for arm in arms),
-            tuple(ArmSwingTable.from_arm(arm) for arm in arms),
-            self.options.arm_swing_scale * self.solution.problem.arm_swing_gain,
-            self.gains.arm_hip_gain,
+        return SwingLeg(
+            ik,
+            settings,
+            self._kp[indices],
+            self._kv[indices],
+            self._lower_rad[indices],
+            self._upper_rad[indices],
         )
 
     # ------------------------------------------------------------------ step
@@ -203,7 +236,9 @@ class StabilisedController(Controller):
                 self._begin_running(t, state, q)
             self._update_phases(t, state, q, contacts)
             self._single_support(t, state, q, dq, tau)
-        self._arm_torques(state, q, dq, tau)
+        tau[self._others] = self._upper_body.torques(
+            t, state, q, dq, self._legs, self._kp, self._kv, self.phases.started
+        )
         return tau
 
     # ------------------------------------------------------------------ phases
@@ -225,14 +260,18 @@ class StabilisedController(Controller):
                 self._lift(side, t, state, q)
         readings = (contacts.left, contacts.right)
         for side in SIDES:
+            if phases.in_stance(side):
+                continue
             swing = self._swings[side.index]
-            if not phases.in_stance(side) and is_touchdown(
+            touchdown_s = self._detectors[side.index].update(
+                t,
                 readings[side.index],
                 t - swing.liftoff_s,
                 swing.time_to_touchdown_s,
                 self.options.touchdown_window_s,
-            ):
-                self._touch_down(side, t, state, q)
+            )
+            if touchdown_s is not None:
+                self._touch_down(side, touchdown_s, t, state, q)
 
     def _lift(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
         leg = side.index
@@ -245,13 +284,22 @@ class StabilisedController(Controller):
             origin_velocity,
             q[self._legs[leg]],
         )
+        self._detectors[leg].reset()
         self.phases.lift(side, t)
 
-    def _touch_down(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
-        self.phases.touch_down(side, t)
+    def _touch_down(
+        self, side: Side, touchdown_s: float, t: float, state: MeasuredState, q: FloatArray
+    ) -> None:
+        """A touchdown confirmed at t [s]: the stance clock starts at the contact's start."""
+        self.phases.touch_down(side, touchdown_s)
+        leg = side.index
+        origin, _ = self._swing_origin(state)
+        # Continuous with the swing reference (matched to the ground: at rest in the world).
+        self._holds[leg] = self._swings[leg].sole_reference_in_world(origin)
+        self._hold_since_s[leg] = t
         if self.phases.in_stance(side.other):
             self._lift(side.other, t, state, q)
-        self.phases.events.append((t, side.value, "touchdown"))
+        self.phases.events.append((touchdown_s, side.value, "touchdown"))
 
     # ------------------------------------------------------------------ legs
 
@@ -262,13 +310,18 @@ class StabilisedController(Controller):
         o = self.options
         moment = attitude_moment_Nm(state, self.gains, o)
         wrenches: dict[Side, StanceWrench] = {}
+        ramps = {
+            side: stance_ramp(self.phases.time_since_touchdown_s(side, t), o.stance_force_ramp_s)
+            for side in SIDES
+        }
         for side in SIDES:
             if not self.phases.in_stance(side):
                 continue
             leg = side.index
-            fz = vertical_force_N(
+            since_s = self.phases.time_since_touchdown_s(side, t)
+            fz = ramps[side] * vertical_force_N(
                 self.solution.vertical,
-                self.phases.time_since_touchdown_s(side, t),
+                since_s,
                 state,
                 float(state.sole_position_in_world[leg, 2]),
                 self._mass_kg,
@@ -289,12 +342,19 @@ class StabilisedController(Controller):
                 )
                 if o.stance_rotor_feedforward and o.armature_scale:
                     tau[indices] += self._rotor_torques(leg, state, acceleration_in_world, None)
+                # Ramped in with the force: at first touch the leg still moves, and full
+                # damping towards the planted rates kicked it off the ground.
                 damping = (
-                    o.stance_slip_damping_rate_1_s
+                    ramps[side]
+                    * o.stance_slip_damping_rate_1_s
                     * o.armature_scale
-                    * (self._armature_kgm2[indices])
+                    * self._armature_kgm2[indices]
                 )
                 tau[indices] += slip_damping_torques_Nm(state, leg, dq[indices], damping)
+                if o.landing_hold and ramps[side] < 1.0:
+                    # The landing leg hands over from holding its sole on the ground.
+                    hold = self._hold_torques(leg, t, state, q, dq)
+                    tau[indices] = ramps[side] * tau[indices] + (1.0 - ramps[side]) * hold
             else:
                 tau[indices] = self._swing_torques(side, t, state, q, dq, acceleration_in_world)
             # The legs are not massless: each joint also holds the links beyond it.
@@ -394,18 +454,31 @@ class StabilisedController(Controller):
             feedforward,
         )
 
-    # ------------------------------------------------------------------ arms
+    def _hold_torques(
+        self, leg: int, t: float, state: MeasuredState, q: FloatArray, dq: FloatArray
+    ) -> FloatArray:
+        """Swing PD holding a landed sole where it touched down (world-fixed), pressing it.
 
-    def _arm_torques(
-        self, state: MeasuredState, q: FloatArray, dq: FloatArray, tau: FloatArray
-    ) -> None:
-        target = self._posture.copy()
-        self._swing_arm_targets(state, q, target)
-        others = self._others
-        tau[others] = (
-            self._kp[others] * (target[others] - q[others]) - self._kv[others] * dq[others]
+        The held point goes on down at the touchdown speed to SOLE_PRESS_M below the
+        ground, so the leg keeps the sole loaded while the stance force ramps in.
+        """
+        indices = self._legs[leg]
+        hold = self._holds[leg].copy()
+        depth = self.options.touchdown_vertical_speed_m_s * (t - self._hold_since_s[leg])
+        hold[2] = max(hold[2] - depth, GROUND_HEIGHT_M - SOLE_PRESS_M)
+        return self._swings[leg].torques(
+            t,
+            self._dt_s,
+            hold,
+            self._iks[leg].chain.sole_rotation_in_body,
+            state.base_position_in_world,
+            state.base_rotation_in_world,
+            q[indices],
+            dq[indices],
         )
 
-    def _swing_arm_targets(self, state: MeasuredState, q: FloatArray, target: FloatArray) -> None:
-        if self._arms is not None and self.phases.started:
-            self._arms.set_targets(state, q, self._legs, target)
+    # ------------------------------------------------------------------ diagnostics
+
+    def diagnostics(self, since_s: float = 0.0) -> dict[str, float]:
+        """Eq. 24's k_arm commanded and realised from ``since_s`` [s] on (:class:`.UpperBody`)."""
+        return self._upper_body.diagnostics(since_s)

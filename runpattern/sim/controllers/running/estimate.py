@@ -101,6 +101,7 @@ class StateEstimator:
             )
         self._pin: Any = import_pinocchio()
         self.robot = robot
+        self.joint_names = joint_names
         self._data = robot.model.createData()
         # to_model[i]: pinocchio index of array joint i.
         self.to_model = np.array([robot.joint_index(n) for n in joint_names])
@@ -130,6 +131,10 @@ class StateEstimator:
         v[3:6] = rotation.T @ base.angular_velocity_in_world
         v[BASE_NV + self.to_model] = dq_rad_s
         return q, v
+
+    def frame_position_in_world(self, frame_id: int) -> FloatArray:
+        """A frame's origin (3,) in [m] at the state of the last :meth:`measure`."""
+        return np.array(self._data.oMf[frame_id].translation, dtype=float)
 
     def measure(self, base: BaseState, q_rad: FloatArray, dq_rad_s: FloatArray) -> MeasuredState:
         """Run the kinematics once and collect the controller's quantities."""

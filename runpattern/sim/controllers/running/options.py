@@ -26,9 +26,9 @@ __all__ = [
 
 LIGHT_JOINT_GAINS: Mapping[str, PDGain] = MappingProxyType(
     {
-        # kv·dt must stay well under each joint's own inertia I (docs/controller.md):
-        # about the upper arm's axis I ≈ 5e-3 kg·m², about the wrist axes 5e-4 to
-        # 4e-3, the finger 2.5e-4; pybullet has no rotor inertia to add to them.
+        # kv·dt must stay well under each joint's own inertia I (docs/controller.md).
+        # The arms a robot.yaml describes get gains from their inertia instead
+        # (rotors included, :mod:`.arm_gains`); these hold the others.
         "shoulder_yaw": PDGain(50.0, 0.5),
         "wrist": PDGain(5.0, 0.05),
         "gripper": PDGain(2.0, 0.02),
@@ -88,8 +88,6 @@ class StabilisedOptions:
             moving backward relative to the body (else rest to rest).
         gain_ramp_s: Swing gain ramp after liftoff in [s] (0 for none).
         arm_swing: Arm counter-swing law.
-        arm_swing_scale: Factor on eq. 24's k_arm (1: the spec's gain; 1.5 halved the
-            heading swing on the HRP1 model).
         friction_coefficient: Ground friction the controller assumes (dimensionless).
         friction_margin: Share of it the controller uses (dimensionless, ≤ 1).
         sole_margin: Share of the sole's half sizes the centre of pressure may use.
@@ -100,9 +98,12 @@ class StabilisedOptions:
             shortfall (3.3 m/s commanded ran at 2.97 m/s with 1.0, 3.15 with 1.06).
         lateral_feedback_sign: +1 as derived; −1 flips the lateral velocity feedback.
         touchdown_relative_speed_ratio: Swing-foot horizontal velocity relative to
-            the pelvis at touchdown, as a multiple of the CoM velocity (−0.5: moving
-            backward at half the running speed).
+            the pelvis at touchdown, as a multiple of the CoM velocity (−1: at rest in
+            the world, matched to the ground; −0.5 left the foot at about 2 m/s
+            forward at 3 m/s running and every landing bounced).
         touchdown_vertical_speed_m_s: Downward swing-foot speed at touchdown in [m/s].
+        touchdown_approach_s: Time before the predicted touchdown in [s] from which the
+            swing foot descends straight at the touchdown speed.
         swing_descent_s: Time before touchdown at which the swing foot starts down in [s].
         swing_clearance_m: Swing-foot rise in [m]; None takes the pattern's swing height.
         min_swing_horizon_s: Shortest swing re-planning horizon in [s].
@@ -121,6 +122,12 @@ class StabilisedOptions:
             (``robot.armature_kgm2``) the simulated joints carry: 1 with the rotors
             modelled (``RunSettings.rotor_inertia``), 0 without them (which turns the
             three rotor parts off).
+        stance_force_ramp_s: Time in [s] over which the stance force and the slip
+            damping rise from 0 at the (confirmed) touchdown to their full value
+            (0: a step).
+        landing_hold: During that ramp, blend out the swing PD holding the sole
+            where it touched down (pressed into the ground), so the landing leg is
+            never left without stiffness while its force is small.
         stance_slip_damping_rate_1_s: Stance-leg damping towards the planted rates,
             per unit of armature, in [1/s] (D = rate·armature_scale·armature in
             [N·m·s/rad]; must stay below 1/dt). 0 turns it off.
@@ -133,7 +140,6 @@ class StabilisedOptions:
     swing_velocity_matching: bool = True
     gain_ramp_s: float = 0.02
     arm_swing: ArmSwingMode = ArmSwingMode.EQ24
-    arm_swing_scale: float = 1.5
     friction_coefficient: float = DEFAULT_LATERAL_FRICTION
     friction_margin: float = 0.8
     sole_margin: float = 0.8
@@ -142,9 +148,10 @@ class StabilisedOptions:
     torsion_radius_m: float = 0.05
     speed_scale: float = 1.06
     lateral_feedback_sign: float = 1.0
-    touchdown_relative_speed_ratio: float = -0.5
-    touchdown_vertical_speed_m_s: float = 0.3
-    swing_descent_s: float = 0.12
+    touchdown_relative_speed_ratio: float = -1.0
+    touchdown_vertical_speed_m_s: float = 0.2
+    touchdown_approach_s: float = 0.03
+    swing_descent_s: float = 0.15
     swing_clearance_m: float | None = None
     min_swing_horizon_s: float = 0.02
     lift_speed_m_s: float = 1.0
@@ -154,6 +161,8 @@ class StabilisedOptions:
     swing_rotor_feedforward: bool = True
     armature_scale: float = 1.0
     stance_slip_damping_rate_1_s: float = 250.0
+    stance_force_ramp_s: float = 0.02
+    landing_hold: bool = True
 
     def sole_limits(self) -> SoleLimits:
         """The sole limits the stance wrench is clipped to."""
