@@ -27,9 +27,13 @@ from runpattern.kinematics.whole_body import JointTrajectory, WholeBodyKinematic
 from runpattern.pattern.gaits import GaitSolution
 from runpattern.pattern.trajectory import GaitKind, Pattern, Phase
 from runpattern.robot.actuators import ActuatorTable, load_actuator_table
+from runpattern.robot.masses import MassCheck, check_link_masses
 from runpattern.robot.model import RobotModel
+from runpattern.robot.roles import RoleTable, find_joint_roles
+from runpattern.robot.sole import sole_rectangles
+from runpattern.robot.stance import leg_geometry
 from runpattern.side import SIDES
-from runpattern.sim.backend import SoleRectangle, robot_load_spec
+from runpattern.sim.backend import MASSLESS_ROOT_MASS_KG, robot_load_spec
 from runpattern.sim.controllers.base import Controller, JointReferences
 from runpattern.sim.controllers.factory import (
     ControllerInputs,
@@ -38,9 +42,9 @@ from runpattern.sim.controllers.factory import (
 )
 from runpattern.sim.controllers.factory import uses_walk_stabiliser as _uses_walk_stabiliser
 from runpattern.sim.falls import FallDetector
-from runpattern.sim.joint_roles import joint_roles, role_of_each_joint
+from runpattern.sim.joint_roles import joint_roles
 from runpattern.sim.loop import LoopOptions, ProgressCallback, SimulationResult, simulate
-from runpattern.sim.settings import RunSettings, SimulationSettings
+from runpattern.sim.settings import ControllerKind, RunSettings, SimulationSettings
 from runpattern.sim.snapshots import CameraSettings
 from runpattern.sim.zmp import ZmpReference, zmp_summary
 from runpattern.spec import GaitSpec, solve_gait
@@ -83,6 +87,8 @@ class SimulationPlan:
         trajectory: Whole-body joint references of the pattern.
         references: The same, as the controllers take them.
         settings: The spec's ``sim:`` section as the sim layer's parameters.
+        roles: The robot's joint roles, found from its kinematics.
+        masses: Its links' masses as pinocchio and pybullet load them.
     """
 
     spec: GaitSpec
@@ -93,6 +99,8 @@ class SimulationPlan:
     trajectory: JointTrajectory
     references: JointReferences
     settings: SimulationSettings
+    roles: RoleTable
+    masses: MassCheck
 
     @property
     def run_settings(self) -> RunSettings:
@@ -123,50 +131,99 @@ def plan_simulation(
         actuators = load_actuator_table(description.actuators_path, robot.joint_names)
     if settings.run.torque_limits and actuators is None:
         raise SpecError("sim.torque_limits", True, "the robot description names no actuators")
+    masses = check_link_masses(description.urdf_path, description.source_path)
+    roles = find_joint_roles(robot)
     solution = solve_gait(spec, height_offset_m=description.pendulum.height_offset_m)
-    _check_gains(spec, settings, robot, solution.pattern.kind)
+    _check_reach(robot, roles, solution)
+    _check_controller(spec, settings, robot, roles, solution)
     trajectory = WholeBodyKinematics(robot).solve(solution.pattern, progress=progress)
     references = JointReferences.from_trajectory(trajectory, solution.pattern.phase)
     return SimulationPlan(
-        spec, spec_path, robot, actuators, solution, trajectory, references, settings
+        spec,
+        spec_path,
+        robot,
+        actuators,
+        solution,
+        trajectory,
+        references,
+        settings,
+        roles,
+        masses,
     )
 
 
-def _controller_inputs(plan: SimulationPlan, sole: SoleRectangle | None) -> ControllerInputs:
+def _inputs(
+    settings: SimulationSettings,
+    robot: RobotModel,
+    roles: RoleTable,
+    solution: GaitSolution,
+    joint_names: Sequence[str],
+) -> ControllerInputs:
     return ControllerInputs(
-        robot=plan.robot,
-        pattern=plan.solution.pattern,
-        joint_roles=role_of_each_joint(plan.robot.description, plan.references.joint_names),
-        gravity_m_s2=plan.solution.gravity_m_s2,
-        running=plan.solution.running,
-        sole=sole,
+        robot=robot,
+        roles=roles,
+        pattern=solution.pattern,
+        joint_names=tuple(joint_names),
+        dt_s=settings.run.dt_s,
+        with_rotors=settings.run.rotor_inertia and robot.actuators is not None,
+        gravity_m_s2=solution.gravity_m_s2,
+        running=solution.running,
     )
 
 
-def _check_gains(
-    spec: GaitSpec, settings: SimulationSettings, robot: RobotModel, gait: GaitKind
+def _controller_inputs(plan: SimulationPlan) -> ControllerInputs:
+    return _inputs(
+        plan.settings, plan.robot, plan.roles, plan.solution, plan.references.joint_names
+    )
+
+
+def _check_reach(robot: RobotModel, roles: RoleTable, solution: GaitSolution) -> None:
+    """Refuse a run whose neutral leg length l0 the legs cannot reach, before the IK."""
+    running = solution.running
+    if running is None:
+        return
+    leg_length = running.problem.leg_length_m
+    for leg in robot.description.legs:
+        geometry = leg_geometry(robot, roles, leg.side)
+        if not geometry.leg_length_min_m <= leg_length <= geometry.leg_length_max_m:
+            raise SpecError(
+                "gait.leg_length",
+                leg_length,
+                f"the {leg.side} leg of {robot.description.name!r} reaches "
+                f"{geometry.leg_length_min_m:.3f}-{geometry.leg_length_max_m:.3f} m (hip-pitch to "
+                "ankle-pitch axis over the knee's limits; `runpattern robot check`)",
+            )
+
+
+def _check_controller(
+    spec: GaitSpec,
+    settings: SimulationSettings,
+    robot: RobotModel,
+    roles: RoleTable,
+    solution: GaitSolution,
 ) -> None:
-    """Refuse ``sim.gains`` keys that name no joint and no role, before the IK."""
-    roles = role_of_each_joint(robot.description, robot.joint_names)
+    """Refuse bad ``sim.gains`` keys and unstable gains, and find the soles, before the IK."""
+    inputs = _inputs(settings, robot, roles, solution, robot.joint_names)
     try:
-        controller_gains(settings.controller, roles, gait)
+        controller_gains(settings.controller, inputs)
     except SimulationError as error:
         keys = sorted(spec.sim.gains)
         raise SpecError("sim.gains", keys, str(error)) from None
+    if settings.controller.kind is ControllerKind.STABILISED:
+        sole_rectangles(robot)
 
 
-def build_plan_controller(plan: SimulationPlan, sole: SoleRectangle | None = None) -> Controller:
+def build_plan_controller(plan: SimulationPlan) -> Controller:
     """The plan's controller (:func:`~runpattern.sim.controllers.factory.build_controller`).
 
     Args:
         plan: The checked plan.
-        sole: The simulated feet's sole rectangle (the walking stabiliser needs it).
 
     Raises:
         SpecError: ``sim.controller`` cannot drive this gait as configured.
     """
     try:
-        return build_controller(plan.settings.controller, _controller_inputs(plan, sole))
+        return build_controller(plan.settings.controller, _controller_inputs(plan))
     except SimulationError as error:
         raise SpecError("sim.controller", plan.spec.sim.controller, str(error)) from None
 
@@ -283,9 +340,7 @@ def run_plan(plan: SimulationPlan, progress: ProgressCallback | None = None) -> 
         duration = duration_s(plan)
         result = simulate(
             backend,
-            build_plan_controller(
-                plan, backend.sole_rectangle() if uses_walk_stabiliser(plan) else None
-            ),
+            build_plan_controller(plan),
             plan.references,
             duration_s=duration,
             fall_detector=FallDetector(max_tilt_rad=run.fall_tilt_rad),
@@ -367,9 +422,34 @@ def summary_document(plan: SimulationPlan, result: SimulationResult) -> dict[str
         "min_flight_time_after_target_s": min(_flights_after(result, target_s), default=0.0),
         "friction": run.friction,
         "rotor_inertia": run.rotor_inertia,
+        **_rotor_fields(plan),
+        **_mass_fields(plan),
         "landing_modification": controller.landing_modification,
         "torque_limits": run.torque_limits,
         "arm_swing_gain": plan.spec.gait.arm_swing_gain,
-        "joint_roles": joint_roles(description, plan.references.joint_names),
+        "joint_roles": joint_roles(plan.roles, plan.references.joint_names),
         **_walk_fields(plan, result),
+    }
+
+
+def _rotor_fields(plan: SimulationPlan) -> dict[str, object]:
+    """Whether the reflected rotor inertia was simulated, and why not where it was not."""
+    if not plan.run_settings.rotor_inertia:
+        return {"rotor_inertia_modelled": False, "rotor_inertia_note": "switched off"}
+    if plan.actuators is None:
+        return {
+            "rotor_inertia_modelled": False,
+            "rotor_inertia_note": "asked for, but the robot description names no actuator "
+            "table (gear ratios, rotor inertias): the joints carry their links only",
+        }
+    return {"rotor_inertia_modelled": True}
+
+
+def _mass_fields(plan: SimulationPlan) -> dict[str, object]:
+    """Links loaded as massless (no ``<inertial>``) and the mass pinocchio sees."""
+    masses = plan.masses
+    return {
+        "robot_mass_pinocchio_kg": plan.robot.total_mass_kg,
+        "massless_links": list(masses.massless_links),
+        "massless_root_mass_kg": MASSLESS_ROOT_MASS_KG if masses.massless_root else None,
     }

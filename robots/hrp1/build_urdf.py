@@ -32,8 +32,12 @@ from numpy.typing import NDArray
 
 __all__ = [
     "ACTUATORS",
+    "HAND_GAINS_BY_ROLE",
     "JOINTS",
     "LINKS",
+    "RUNNING_ARM_GAINS_BY_ROLE",
+    "RUNNING_ATTITUDE_GAINS",
+    "RUNNING_HEIGHT_GAINS",
     "Actuator",
     "Box",
     "Cylinder",
@@ -495,6 +499,49 @@ ACTUATORS: dict[str, Actuator] = {
 }
 
 
+# ------------------------------------------------------------------ gains
+#: Joint PD gains (kp [N·m/rad], kv [N·m·s/rad]) by role, written into robot.yaml's
+#: `gains:` over the derived ones: the gains that held this 117 kg robot standing,
+#: hopping and walking (docs/controller.md, "Gains"; next to the derived rule in
+#: docs/robots.md). They are stable here only with the rotors modelled.
+HAND_GAINS_BY_ROLE: dict[str, tuple[float, float]] = {
+    "hip_yaw": (5e3, 10.0),
+    "hip_roll": (1e4, 100.0),
+    "hip_pitch": (1e4, 100.0),
+    "knee": (1e4, 100.0),
+    "ankle_pitch": (2e3, 4.0),
+    "ankle_roll": (2e3, 4.0),
+    "shoulder_pitch": (1e3, 10.0),
+    "shoulder_roll": (1e3, 10.0),
+    "shoulder_yaw": (1e3, 10.0),
+    "elbow": (5e2, 5.0),
+    "wrist_yaw": (1e2, 1.0),
+    "wrist_pitch": (1e2, 1.0),
+    "wrist_roll": (1e2, 1.0),
+    "gripper": (5e1, 0.5),
+}
+#: The stabilised running controller's lighter arm gains (kv·dt well under the
+#: joint's own inertia: about 5e-3 kg·m² about the upper arm's axis, 5e-4 to 4e-3
+#: about the wrist axes, 2.5e-4 about the finger), `stabilised_run.joint_gains`.
+RUNNING_ARM_GAINS_BY_ROLE: dict[str, tuple[float, float]] = {
+    "shoulder_yaw": (50.0, 0.5),
+    "wrist_yaw": (5.0, 0.05),
+    "wrist_pitch": (5.0, 0.05),
+    "wrist_roll": (5.0, 0.05),
+    "gripper": (2.0, 0.02),
+}
+#: Stance CoM height PD of the stabilised run: kp [N/m], kv [N·s/m].
+RUNNING_HEIGHT_GAINS = (2.0e4, 2.0e3)
+#: Trunk roll, pitch, yaw PD of the stabilised run: kp [N·m/rad], kv [N·m·s/rad].
+RUNNING_ATTITUDE_GAINS = ((2000.0, 2000.0, 400.0), (150.0, 150.0, 40.0))
+
+
+def _gain_lines(gains: dict[str, tuple[float, float]], indent: str) -> list[str]:
+    return [
+        f"{indent}{role}: {{kp: {_fmt(kp)}, kv: {_fmt(kv)}}}" for role, (kp, kv) in gains.items()
+    ]
+
+
 # ------------------------------------------------------------------ rendering
 def _fmt(value: float) -> str:
     """Shortest round-trip text of a float (17 significant digits at most)."""
@@ -710,6 +757,14 @@ def render_robot_yaml() -> str:
         f"  height_offset_m: {_fmt(stance.height_offset_m)}"
         f"  # CoM height {_fmt(round(stance.com_height_m, 6))} m at l0 ="
         f" {_fmt(PATTERN_NEUTRAL_LEG_LENGTH_M)} m",
+        "gains:                         # by role, over the derived gains (HAND_GAINS_BY_ROLE)",
+        *_gain_lines(HAND_GAINS_BY_ROLE, "  "),
+        "stabilised_run:                # the stabilised running controller's own gains",
+        "  joint_gains:                 # over gains: (RUNNING_ARM_GAINS_BY_ROLE)",
+        *_gain_lines(RUNNING_ARM_GAINS_BY_ROLE, "    "),
+        f"  height: {{kp: {_fmt(RUNNING_HEIGHT_GAINS[0])}, kv: {_fmt(RUNNING_HEIGHT_GAINS[1])}}}",
+        "  attitude: {kp: [" + ", ".join(_fmt(v) for v in RUNNING_ATTITUDE_GAINS[0]) + "],"
+        " kv: [" + ", ".join(_fmt(v) for v in RUNNING_ATTITUDE_GAINS[1]) + "]}",
         "",
     ]
     return "\n".join(lines)

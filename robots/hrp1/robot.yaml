@@ -15,3 +15,27 @@ stance:
   knee_bend_rad: 1.5235526741639525
 pendulum:
   height_offset_m: 0.2722357549857549  # CoM height 0.793236 m at l0 = 0.521 m
+gains:                         # by role, over the derived gains (HAND_GAINS_BY_ROLE)
+  hip_yaw: {kp: 5000.0, kv: 10.0}
+  hip_roll: {kp: 10000.0, kv: 100.0}
+  hip_pitch: {kp: 10000.0, kv: 100.0}
+  knee: {kp: 10000.0, kv: 100.0}
+  ankle_pitch: {kp: 2000.0, kv: 4.0}
+  ankle_roll: {kp: 2000.0, kv: 4.0}
+  shoulder_pitch: {kp: 1000.0, kv: 10.0}
+  shoulder_roll: {kp: 1000.0, kv: 10.0}
+  shoulder_yaw: {kp: 1000.0, kv: 10.0}
+  elbow: {kp: 500.0, kv: 5.0}
+  wrist_yaw: {kp: 100.0, kv: 1.0}
+  wrist_pitch: {kp: 100.0, kv: 1.0}
+  wrist_roll: {kp: 100.0, kv: 1.0}
+  gripper: {kp: 50.0, kv: 0.5}
+stabilised_run:                # the stabilised running controller's own gains
+  joint_gains:                 # over gains: (RUNNING_ARM_GAINS_BY_ROLE)
+    shoulder_yaw: {kp: 50.0, kv: 0.5}
+    wrist_yaw: {kp: 5.0, kv: 0.05}
+    wrist_pitch: {kp: 5.0, kv: 0.05}
+    wrist_roll: {kp: 5.0, kv: 0.05}
+    gripper: {kp: 2.0, kv: 0.02}
+  height: {kp: 20000.0, kv: 2000.0}
+  attitude: {kp: [2000.0, 2000.0, 400.0], kv: [150.0, 150.0, 40.0]}

@@ -26,6 +26,12 @@ the pattern's mass height and the whole-body centre of mass. Shape::
     roles: {l_hip_1: hip_yaw}            # joint → role, over the roles found from the axes
     gains: {knee: {kp: 1.0e4, kv: 100}}  # role or joint → PD gains [N·m/rad, N·m·s/rad]
     sole: {length_m: 0.24, width_m: 0.14}  # support rectangle, over the collision geometry
+    body_frame_rotation_rpy_rad: [0, 0, 3.14159]  # body frame (x forward, y left, z up)
+                                         # relative to the root link, when they differ
+    stabilised_run:                      # the stabilised running controller's own gains
+      joint_gains: {wrist_yaw: {kp: 5, kv: 0.05}}   # over `gains:` for that controller
+      height: {kp: 2.0e4, kv: 2.0e3}     # CoM height PD in stance [N/m], [N·s/m]
+      attitude: {kp: [2000, 2000, 400], kv: [150, 150, 40]}  # trunk roll, pitch, yaw
 
 A frame given as ``{parent, offset_m}`` is a new frame fixed to link ``parent``,
 displaced by ``offset_m`` in [m] in that link's frame, oriented as the link; its
@@ -70,6 +76,7 @@ __all__ = [
     "PendulumSpec",
     "RobotDescription",
     "SoleOverride",
+    "StabilisedRunGains",
     "StanceSpec",
     "UrdfNames",
     "closest_names",
@@ -127,6 +134,22 @@ class _Gain(_Strict):
     kv: float = Field(ge=0.0, allow_inf_nan=False)
 
 
+class _HeightGain(_Strict):
+    kp: float = Field(ge=0.0, allow_inf_nan=False)
+    kv: float = Field(ge=0.0, allow_inf_nan=False)
+
+
+class _AttitudeGain(_Strict):
+    kp: tuple[float, float, float]
+    kv: tuple[float, float, float]
+
+
+class _StabilisedRun(_Strict):
+    joint_gains: dict[str, _Gain] = Field(default_factory=dict)
+    height: _HeightGain | None = None
+    attitude: _AttitudeGain | None = None
+
+
 class _Sole(_Strict):
     length_m: float = Field(gt=0.0, allow_inf_nan=False)
     width_m: float = Field(gt=0.0, allow_inf_nan=False)
@@ -182,6 +205,8 @@ class _RobotFile(_Strict):
     roles: dict[str, str] = Field(default_factory=dict)
     gains: dict[str, _Gain] = Field(default_factory=dict)
     sole: _Sole | None = None
+    body_frame_rotation_rpy_rad: tuple[float, float, float] | None = None
+    stabilised_run: _StabilisedRun | None = None
 
 
 # ----------------------------------------------------------------------------- results
@@ -284,6 +309,26 @@ class GainOverride:
 
 
 @dataclass(frozen=True)
+class StabilisedRunGains:
+    """The stabilised running controller's gains given in ``robot.yaml``.
+
+    Attributes:
+        joint_gains: Role or joint name → PD gains of that controller's joint PD
+            (swing legs, arms, double support), over ``gains:``.
+        height_kp_N_m: CoM height stiffness in stance in [N/m], or None (derived).
+        height_kv_Ns_m: CoM height damping in stance in [N·s/m], or None (derived).
+        attitude_kp_Nm_rad: Trunk roll, pitch, yaw stiffness in [N·m/rad], or None.
+        attitude_kv_Nms_rad: Trunk roll, pitch, yaw damping in [N·m·s/rad], or None.
+    """
+
+    joint_gains: Mapping[str, GainOverride] = field(default_factory=dict)
+    height_kp_N_m: float | None = None
+    height_kv_Ns_m: float | None = None
+    attitude_kp_Nm_rad: tuple[float, float, float] | None = None
+    attitude_kv_Nms_rad: tuple[float, float, float] | None = None
+
+
+@dataclass(frozen=True)
 class SoleOverride:
     """Support rectangle given in ``robot.yaml``, centred on the sole frame.
 
@@ -335,6 +380,11 @@ class RobotDescription:
             (see :mod:`runpattern.robot.gains`); empty if none given.
         sole_override: Support rectangle of both feet, or None to take it from the
             foot's collision geometry (see :mod:`runpattern.robot.sole`).
+        body_frame_rotation_rpy_rad: Roll, pitch, yaw in [rad] (fixed axes X-Y-Z) of
+            the body frame (x forward, y left, z up) relative to the root link, or
+            None when they coincide (see :mod:`runpattern.robot.model`).
+        stabilised_run: The stabilised running controller's own gains, over ``gains``
+            and over the derived ones (see :mod:`runpattern.robot.gains`).
     """
 
     name: str
@@ -351,6 +401,8 @@ class RobotDescription:
     role_overrides: Mapping[str, str] = field(default_factory=dict)
     gain_overrides: Mapping[str, GainOverride] = field(default_factory=dict)
     sole_override: SoleOverride | None = None
+    body_frame_rotation_rpy_rad: tuple[float, float, float] | None = None
+    stabilised_run: StabilisedRunGains = field(default_factory=StabilisedRunGains)
 
 
 # ----------------------------------------------------------------------------- loading
@@ -417,6 +469,22 @@ def robot_description_from_mapping(raw: object, source: Path) -> RobotDescriptio
         sole_override=(
             SoleOverride(parsed.sole.length_m, parsed.sole.width_m) if parsed.sole else None
         ),
+        body_frame_rotation_rpy_rad=parsed.body_frame_rotation_rpy_rad,
+        stabilised_run=_stabilised_run(parsed.stabilised_run),
+    )
+
+
+def _stabilised_run(parsed: _StabilisedRun | None) -> StabilisedRunGains:
+    if parsed is None:
+        return StabilisedRunGains()
+    return StabilisedRunGains(
+        joint_gains=MappingProxyType(
+            {key: GainOverride(g.kp, g.kv) for key, g in parsed.joint_gains.items()}
+        ),
+        height_kp_N_m=parsed.height.kp if parsed.height else None,
+        height_kv_Ns_m=parsed.height.kv if parsed.height else None,
+        attitude_kp_Nm_rad=parsed.attitude.kp if parsed.attitude else None,
+        attitude_kv_Nms_rad=parsed.attitude.kv if parsed.attitude else None,
     )
 
 
@@ -433,10 +501,13 @@ def _check_override_keys(source: Path, parsed: _RobotFile, names: UrdfNames) -> 
             )
     valid_keys = {*ALL_ROLES, *names.movable_joints}
     valid_keys |= {role_from_name(joint) for joint in names.movable_joints}
-    for key in parsed.gains:
+    run_keys = parsed.stabilised_run.joint_gains if parsed.stabilised_run else {}
+    keyed = [("gains", key) for key in parsed.gains]
+    keyed += [("stabilised_run.joint_gains", key) for key in run_keys]
+    for section, key in keyed:
         if key not in valid_keys:
             raise RobotDescriptionError(
-                f"{source}: gains.{key}: neither a role nor a movable joint of the URDF; "
+                f"{source}: {section}.{key}: neither a role nor a movable joint of the URDF; "
                 f"valid keys: {', '.join(closest_names(key, valid_keys))}"
             )
 

@@ -52,12 +52,18 @@ if TYPE_CHECKING:
     from .roles import RoleTable
 
 __all__ = [
+    "ATTITUDE_GAIN_RULE",
     "DEFAULT_GAIN_RULES",
     "FALLBACK_GAIN_RULE",
+    "HEIGHT_GAIN_RULE",
+    "YAW_GAIN_RULE",
+    "BalanceGains",
     "DerivedGain",
     "GainRule",
     "GainTable",
+    "centroidal_inertia_kgm2",
     "check_pd_stability",
+    "derive_balance_gains",
     "derive_gains",
     "discrete_pd_eigenvalues",
     "gains_from_inertia",
@@ -234,6 +240,7 @@ def gains_from_inertia(
     dt_s: float,
     rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
     overrides: Mapping[str, GainOverride] | None = None,
+    controller_overrides: Mapping[str, GainOverride] | None = None,
 ) -> GainTable:
     """Gains from per-joint inertias: the rule per role, then the overrides, then the check.
 
@@ -243,6 +250,8 @@ def gains_from_inertia(
         dt_s: Simulation step in [s].
         rules: Role → (ω_n, ζ); a role without a rule takes :data:`FALLBACK_GAIN_RULE`.
         overrides: Role or joint name → gains (a joint's own entry wins over its role's).
+        controller_overrides: One controller's own gains (``stabilised_run.joint_gains``),
+            over ``overrides``, keyed the same way.
 
     Returns:
         The checked gains.
@@ -251,10 +260,23 @@ def gains_from_inertia(
         RobotDescriptionError: A gain is unstable at dt (joint and numbers named).
     """
     overrides = overrides or {}
+    controller = controller_overrides or {}
     gains = []
     for joint, inertia in inertia_by_joint_kgm2.items():
         role = role_by_joint[joint]
-        if joint in overrides:
+        if joint in controller:
+            kp, kv, source = (
+                controller[joint].kp_Nm_rad,
+                controller[joint].kv_Nms_rad,
+                "robot.yaml stabilised_run joint",
+            )
+        elif role in controller:
+            kp, kv, source = (
+                controller[role].kp_Nm_rad,
+                controller[role].kv_Nms_rad,
+                "robot.yaml stabilised_run role",
+            )
+        elif joint in overrides:
             kp, kv, source = (
                 overrides[joint].kp_Nm_rad,
                 overrides[joint].kv_Nms_rad,
@@ -298,7 +320,9 @@ def nominal_stance_configuration(robot: RobotModel, roles: RoleTable) -> FloatAr
     return robot.q_from(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), angles)
 
 
-def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
+def joint_inertias_kgm2(
+    robot: RobotModel, q: FloatArray, with_rotors: bool = True
+) -> dict[str, float]:
     """Each actuated joint's diagonal joint-space inertia at q, rotor included, in [kg·m²].
 
     The CRBA is computed on a copy of the model without armature; the reflected
@@ -309,6 +333,8 @@ def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
     Args:
         robot: The loaded robot.
         q: Configuration (nq,).
+        with_rotors: Add the reflected rotor inertia (False when the simulator
+            does not model the rotors: the joint then holds its links only).
 
     Returns:
         Joint → inertia, in the robot's joint order.
@@ -318,7 +344,7 @@ def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
     model.armature[:] = 0.0
     data = model.createData()
     mass_matrix = np.asarray(pin.crba(model, data, q), dtype=float)
-    rotor = robot.armature_kgm2
+    rotor = robot.armature_kgm2 if with_rotors else np.zeros(robot.n_joints)
     return {
         name: float(mass_matrix[6 + i, 6 + i] + rotor[i])
         for i, name in enumerate(robot.joint_names)
@@ -330,6 +356,9 @@ def derive_gains(
     roles: RoleTable,
     dt_s: float,
     rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
+    *,
+    stabilised_run: bool = False,
+    with_rotors: bool = True,
 ) -> GainTable:
     """The gains of every actuated joint of a robot, ``robot.yaml``'s ``gains:`` applied.
 
@@ -338,6 +367,10 @@ def derive_gains(
         roles: Its joint roles.
         dt_s: Simulation step in [s].
         rules: Role → (ω_n, ζ).
+        stabilised_run: The gains of the stabilised running controller:
+            ``robot.yaml``'s ``stabilised_run.joint_gains`` over ``gains:``.
+        with_rotors: The simulated joints carry their reflected rotor inertia
+            (False: I is the links' alone, for the rule and the check).
 
     Returns:
         The checked gains.
@@ -346,8 +379,98 @@ def derive_gains(
         RobotDescriptionError: A gain is unstable at dt (joint and numbers named).
     """
     q = nominal_stance_configuration(robot, roles)
-    inertias = joint_inertias_kgm2(robot, q)
+    inertias = joint_inertias_kgm2(robot, q, with_rotors=with_rotors)
     role_by_joint = {name: roles.role_of(name) for name in robot.joint_names}
+    description = robot.description
     return gains_from_inertia(
-        inertias, role_by_joint, dt_s, rules, robot.description.gain_overrides
+        inertias,
+        role_by_joint,
+        dt_s,
+        rules,
+        description.gain_overrides,
+        description.stabilised_run.joint_gains if stabilised_run else None,
+    )
+
+
+@dataclass(frozen=True)
+class BalanceGains:
+    """Whole-body gains of the stabilised running controller's stance.
+
+    Attributes:
+        height_kp_N_m: CoM height stiffness in [N/m].
+        height_kv_Ns_m: CoM height damping in [N·s/m].
+        attitude_kp_Nm_rad: Trunk roll, pitch, yaw stiffness (3,) in [N·m/rad].
+        attitude_kv_Nms_rad: Trunk roll, pitch, yaw damping (3,) in [N·m·s/rad].
+        source: ``rule`` or ``robot.yaml`` (per part: ``height``, ``attitude``).
+    """
+
+    height_kp_N_m: float
+    height_kv_Ns_m: float
+    attitude_kp_Nm_rad: tuple[float, float, float]
+    attitude_kv_Nms_rad: tuple[float, float, float]
+    source: str
+
+
+#: CoM height loop in stance: the mass M on a spring of M·ω² (ω = 13 rad/s, about
+#: half the pattern's support oscillation of 24 rad/s, Table 1) damped at ζ = 0.65;
+#: HRP1's hand gains (2e4 N/m, 2e3 N·s/m on 117 kg) give 13.1 rad/s and 0.65.
+HEIGHT_GAIN_RULE = GainRule(13.0, 0.65)
+#: Trunk roll and pitch by stance-foot moments: the centroidal inertia about the
+#: CoM at the nominal stance, closed at ω = 12.8 rad/s, ζ = 0.48 (HRP1's hand
+#: gains, 2000 N·m/rad and 150 N·m·s/rad on 12.3 kg·m², give 12.8 and 0.48).
+ATTITUDE_GAIN_RULE = GainRule(12.8, 0.48)
+#: Yaw: HRP1's hand gains (400 N·m/rad, 40 N·m·s/rad on 3.3 kg·m²) give 11.0 rad/s, 0.55.
+YAW_GAIN_RULE = GainRule(11.0, 0.55)
+
+
+def centroidal_inertia_kgm2(robot: RobotModel, q: FloatArray) -> FloatArray:
+    """Diagonal of the whole-body inertia about the CoM at q (x, y, z), (3,) in [kg·m²]."""
+    pin = import_pinocchio()
+    model = robot.model
+    data = model.createData()
+    pin.ccrba(model, data, q, np.zeros(model.nv))
+    return np.asarray(np.diag(np.asarray(data.Ig.inertia, dtype=float)), dtype=float)
+
+
+def derive_balance_gains(robot: RobotModel, roles: RoleTable) -> BalanceGains:
+    """Height and attitude gains for the robot's mass and inertia, ``robot.yaml`` applied.
+
+    kp = m·ω², kv = 2ζ·m·ω with m the total mass (height) or the centroidal
+    inertia about each axis at the nominal stance (attitude), and ω, ζ from
+    :data:`HEIGHT_GAIN_RULE`, :data:`ATTITUDE_GAIN_RULE` (roll, pitch) and
+    :data:`YAW_GAIN_RULE`; ``stabilised_run.height`` / ``.attitude`` replace them.
+
+    Args:
+        robot: The loaded robot.
+        roles: Its joint roles (for the nominal stance).
+
+    Returns:
+        The gains.
+    """
+    given = robot.description.stabilised_run
+    mass = robot.total_mass_kg
+    sources = []
+    if given.height_kp_N_m is not None and given.height_kv_Ns_m is not None:
+        height = (given.height_kp_N_m, given.height_kv_Ns_m)
+        sources.append("height: robot.yaml")
+    else:
+        height = _rule_gain(mass, HEIGHT_GAIN_RULE)
+        sources.append("height: rule")
+    if given.attitude_kp_Nm_rad is not None and given.attitude_kv_Nms_rad is not None:
+        kp, kv = given.attitude_kp_Nm_rad, given.attitude_kv_Nms_rad
+        sources.append("attitude: robot.yaml")
+    else:
+        inertia = centroidal_inertia_kgm2(robot, nominal_stance_configuration(robot, roles))
+        rules = (ATTITUDE_GAIN_RULE, ATTITUDE_GAIN_RULE, YAW_GAIN_RULE)
+        pairs = [_rule_gain(float(i), rule) for i, rule in zip(inertia, rules, strict=True)]
+        kp = (pairs[0][0], pairs[1][0], pairs[2][0])
+        kv = (pairs[0][1], pairs[1][1], pairs[2][1])
+        sources.append("attitude: rule")
+    return BalanceGains(height[0], height[1], kp, kv, ", ".join(sources))
+
+
+def _rule_gain(inertia: float, rule: GainRule) -> tuple[float, float]:
+    return (
+        inertia * rule.omega_n_rad_s**2,
+        2.0 * rule.damping_ratio * inertia * rule.omega_n_rad_s,
     )

@@ -38,6 +38,7 @@ __all__ = [
     "FramePose",
     "JointAxis",
     "RobotModel",
+    "body_rotation_in_root_link",
     "import_pinocchio",
 ]
 
@@ -393,7 +394,55 @@ def _build_model(pin: Any, description: RobotDescription) -> Any:
                 f"{model.joints[joint_id].nq} position coordinates; only 1-DoF joints "
                 "(revolute, prismatic) are supported"
             )
+    if description.body_frame_rotation_rpy_rad is not None:
+        _rotate_root(pin, model, body_rotation_in_root_link(description))
     return model
+
+
+def body_rotation_in_root_link(description: RobotDescription) -> FloatArray:
+    """Rotation (3, 3) of the body frame relative to the root link (identity if not given).
+
+    The columns are the body's x (forward), y (left) and z (up) axes in the root
+    link's frame, from ``robot.yaml``'s ``body_frame_rotation_rpy_rad``
+    (roll, pitch, yaw about fixed axes X-Y-Z, R = Rz(yaw)·Ry(pitch)·Rx(roll)).
+    """
+    rpy = description.body_frame_rotation_rpy_rad
+    if rpy is None:
+        return np.eye(3)
+    roll, pitch, yaw = rpy
+    cr, sr, cp, sp, cy, sy = (
+        np.cos(roll),
+        np.sin(roll),
+        np.cos(pitch),
+        np.sin(pitch),
+        np.cos(yaw),
+        np.sin(yaw),
+    )
+    rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
+    return np.asarray(rz @ ry @ rx, dtype=float)
+
+
+def _rotate_root(pin: Any, model: Any, rotation_body_in_link: FloatArray) -> None:
+    """Make the free flyer carry the body frame instead of the root link's frame.
+
+    Everything attached to the root joint is given in the root link's frame L;
+    with the body frame B = L·R (R the body axes in L), each such placement X
+    becomes (B⁻¹L)·X = Rᵀ·X: the child joints' placements, the frames on the
+    root joint and the root's inertia. The root link's own frame then lies at
+    Rᵀ from the free flyer, so it still names the URDF's link.
+    """
+    link_in_body = pin.SE3(np.asarray(rotation_body_in_link, dtype=float).T, np.zeros(3))
+    for joint_id in range(2, model.njoints):
+        if int(model.parents[joint_id]) == 1:
+            model.jointPlacements[joint_id] = link_in_body * model.jointPlacements[joint_id]
+    for index in range(len(model.frames)):
+        frame = model.frames[index]
+        if int(frame.parentJoint) == 1 and frame.type != pin.FrameType.JOINT:
+            frame.placement = link_in_body * frame.placement
+            model.frames[index] = frame
+    model.inertias[1] = model.inertias[1].se3Action(link_in_body)
 
 
 def _load_actuators(

@@ -22,13 +22,18 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from runpattern.robot.masses import check_link_masses
+from runpattern.robot.model import body_rotation_in_root_link
+
 from .rotor_inertia import GearedRotor, geared_rotors
 
 if TYPE_CHECKING:
     from runpattern.robot.actuators import ActuatorTable
-    from runpattern.robot.description import RobotDescription
+    from runpattern.robot.description import FrameSpec, RobotDescription
 
 __all__ = [
+    "MASSLESS_ROOT_INERTIA_KGM2",
+    "MASSLESS_ROOT_MASS_KG",
     "Backend",
     "BaseState",
     "ContactPoint",
@@ -56,6 +61,13 @@ DEFAULT_SOLVER_ITERATIONS = 50
 
 STANDARD_GRAVITY_M_S2 = 9.81
 """Gravitational acceleration in [m/s^2]."""
+
+MASSLESS_ROOT_MASS_KG = 1e-3
+"""Mass in [kg] given to a root link without ``<inertial>`` (pybullet fixes a base of
+mass 0 in the world); pinocchio sees 0 there, so the totals differ by this much."""
+
+MASSLESS_ROOT_INERTIA_KGM2 = 1e-6
+"""Principal inertia in [kg·m²] given to such a root link about each axis."""
 
 
 @dataclass(frozen=True)
@@ -87,6 +99,13 @@ class RobotLoadSpec:
         fixed_base: Weld the base to the world (tests, benches).
         rotors: Motor rotors to model behind geared joints (reflected inertia,
             see :mod:`runpattern.sim.rotor_inertia`); empty for none.
+        massless_links: Non-root links without ``<inertial>``: loaded with mass 0
+            (pybullet would give each 1 kg and 1 kg·m²).
+        massless_root: The root link has no ``<inertial>``: it is given
+            :data:`MASSLESS_ROOT_MASS_KG` (a base of mass 0 is fixed in pybullet).
+        body_rotation_in_root_xyzw: Orientation (x, y, z, w) of the body frame in the
+            root link's frame: the base pose is read and set in the body frame
+            (identity when they coincide; see ``body_frame_rotation_rpy_rad``).
     """
 
     urdf_path: Path
@@ -95,6 +114,9 @@ class RobotLoadSpec:
     right_foot_link: str
     fixed_base: bool = False
     rotors: tuple[GearedRotor, ...] = ()
+    massless_links: tuple[str, ...] = ()
+    massless_root: bool = False
+    body_rotation_in_root_xyzw: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
 
 
 def robot_load_spec(
@@ -121,9 +143,52 @@ def robot_load_spec(
             {a.joint_name: a.rotor_inertia_kgm2 for a in actuators.actuators},
         )
     left, right = description.legs
+    masses = check_link_masses(description.urdf_path, description.source_path)
     return RobotLoadSpec(
-        description.urdf_path, joints, left.sole.name, right.sole.name, rotors=rotors
+        description.urdf_path,
+        joints,
+        _link_of(left.sole),
+        _link_of(right.sole),
+        rotors=rotors,
+        massless_links=masses.massless_links,
+        massless_root=masses.massless_root,
+        body_rotation_in_root_xyzw=_quaternion_xyzw(body_rotation_in_root_link(description)),
     )
+
+
+def _link_of(frame: FrameSpec) -> str:
+    """The URDF link a frame is fixed to: itself, or the parent of an offset frame.
+
+    Contacts are per link in the simulator, and an offset frame (``{parent,
+    offset_m}``) exists in the kinematics' model only; its parent link carries
+    the foot's collision shapes.
+    """
+    return frame.parent_link if frame.parent_link is not None else frame.name
+
+
+def _quaternion_xyzw(rotation: FloatArray) -> tuple[float, float, float, float]:
+    """Unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
+    m = np.asarray(rotation, dtype=float)
+    trace = float(np.trace(m))
+    if trace > 0.0:
+        s = 2.0 * np.sqrt(trace + 1.0)
+        q = (
+            (m[2, 1] - m[1, 2]) / s,
+            (m[0, 2] - m[2, 0]) / s,
+            (m[1, 0] - m[0, 1]) / s,
+            0.25 * s,
+        )
+    else:
+        i = int(np.argmax(np.diag(m)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+        v = [0.0, 0.0, 0.0]
+        v[i] = 0.25 * s
+        v[j] = (m[j, i] + m[i, j]) / s
+        v[k] = (m[k, i] + m[i, k]) / s
+        q = (v[0], v[1], v[2], (m[k, j] - m[j, k]) / s)
+    x, y, z, w = (float(c) for c in q)
+    return (x, y, z, w)
 
 
 @dataclass(frozen=True)

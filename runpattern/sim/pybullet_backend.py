@@ -39,6 +39,8 @@ from numpy.typing import NDArray
 from runpattern.errors import SimulationError
 
 from .backend import (
+    MASSLESS_ROOT_INERTIA_KGM2,
+    MASSLESS_ROOT_MASS_KG,
     MAX_DT_S,
     Backend,
     BaseState,
@@ -322,10 +324,34 @@ class PybulletBackend(Backend):
                 f"valid choices: {sorted(self._link_index_by_name)}"
             ) from None
 
+    def _zero_massless_links(self, spec: RobotLoadSpec) -> None:
+        """Load links without ``<inertial>`` as massless (pybullet gives them 1 kg, 1 kg·m²).
+
+        A root without one gets :data:`MASSLESS_ROOT_MASS_KG`: pybullet fixes a base
+        of mass 0 in the world.
+        """
+        for name in spec.massless_links:
+            self._call(
+                "changeDynamics",
+                self._robot,
+                self._link_index(name),
+                mass=0.0,
+                localInertiaDiagonal=(0.0, 0.0, 0.0),
+            )
+        if spec.massless_root:
+            self._call(
+                "changeDynamics",
+                self._robot,
+                BASE_LINK_INDEX,
+                mass=MASSLESS_ROOT_MASS_KG,
+                localInertiaDiagonal=(MASSLESS_ROOT_INERTIA_KGM2,) * 3,
+            )
+
     def _configure_links(self) -> None:
         """Zero damping and unit friction on all links; read masses and the base inertial frame."""
         self._mass_kg = 0.0
         spec = self._require_robot()
+        self._zero_massless_links(spec)
         rotor_links = {self._link_index(rotor.rotor_link_name) for rotor in spec.rotors}
         for link in [BASE_LINK_INDEX, *range(self._call("getNumJoints", self._robot))]:
             self._call(
@@ -340,8 +366,17 @@ class PybulletBackend(Backend):
             if link not in rotor_links:
                 self._mass_kg += float(self._call("getDynamicsInfo", self._robot, link)[0])
         info = self._call("getDynamicsInfo", self._robot, BASE_LINK_INDEX)
-        self._base_inertial_position_in_link = np.asarray(info[3], dtype=float)
-        self._base_inertial_orientation_xyzw = np.asarray(info[4], dtype=float)
+        # The base pose is spoken of in the body frame B = root link L rotated by
+        # body_rotation_in_root_xyzw: the inertial frame's pose in B is B⁻¹L · (in L).
+        body_in_root = spec.body_rotation_in_root_xyzw
+        root_in_body = self._call("invertTransform", (0.0, 0.0, 0.0), body_in_root)
+        position, orientation = self._call(
+            "multiplyTransforms", root_in_body[0], root_in_body[1], info[3], info[4]
+        )
+        if tuple(body_in_root) == (0.0, 0.0, 0.0, 1.0):
+            position, orientation = info[3], info[4]
+        self._base_inertial_position_in_link = np.asarray(position, dtype=float)
+        self._base_inertial_orientation_xyzw = np.asarray(orientation, dtype=float)
         self._inertial_to_link = self._call(
             "invertTransform",
             self._base_inertial_position_in_link.tolist(),
@@ -442,7 +477,11 @@ class PybulletBackend(Backend):
         )
         self._call("resetBasePositionAndOrientation", self._robot, position, orientation)
         omega = np.asarray(base_angular_velocity_in_world, dtype=float)
-        offset = self._rotate(orientation, -self._base_inertial_position_in_link)
+        # The inertial origin in the base frame, rotated by the base frame's orientation.
+        offset = self._rotate(
+            np.asarray(base_orientation_xyzw, dtype=float).tolist(),
+            -self._base_inertial_position_in_link,
+        )
         # v_com = v_link + ω × (com − link origin); offset is (link origin − com).
         v_com = np.asarray(base_linear_velocity_in_world, dtype=float) - _cross(omega, offset)
         self._call("resetBaseVelocity", self._robot, v_com.tolist(), omega.tolist())

@@ -3,20 +3,18 @@
 :mod:`.base` is the interface; :mod:`.paper` the paper's eq. 23 (with the
 landing modification of Fig. 9); :mod:`.running` the stabilised running
 controller; :mod:`.walking` the walking baseline's stabiliser around eq. 23;
-:mod:`.gains` the role tables and the one gain resolver; :mod:`.factory` the
+:mod:`.gains` the one gain resolver and its stability check; :mod:`.factory` the
 one place a controller is built from settings.
 """
 
 from .base import Controller, JointReferences
 from .factory import ControllerInputs, build_controller, controller_gains, uses_walk_stabiliser
-from .gains import DEFAULT_GAINS_BY_ROLE, FALLBACK_GAIN, PDGain, resolve_gains
+from .gains import PDGain, check_gains, resolve_gains
 from .paper import LandingModification, PaperPDController, landing_table
 from .running import ArmSwingMode, StabilisedController, StabilisedGains, StabilisedOptions
 from .walking import WalkStabiliser, WalkStabiliserSettings
 
 __all__ = [
-    "DEFAULT_GAINS_BY_ROLE",
-    "FALLBACK_GAIN",
     "ArmSwingMode",
     "Controller",
     "ControllerInputs",
@@ -30,6 +28,7 @@ __all__ = [
     "WalkStabiliser",
     "WalkStabiliserSettings",
     "build_controller",
+    "check_gains",
     "controller_gains",
     "landing_table",
     "resolve_gains",

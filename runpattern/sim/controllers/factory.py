@@ -9,34 +9,56 @@
 ``STABILISED`` on a walk       :class:`~.walking.WalkStabiliser` around eq. 23
 =============================  ===========================================
 
-Every controller's joint PD gains come from :func:`~.gains.resolve_gains` on its
-role table with the settings' overrides. A new controller plugs in here: a
-``ControllerKind`` member and a branch of :func:`build_controller`.
+Everything robot-specific comes from the robot layer, for the robot at hand:
+the joints' roles from the kinematics (:func:`runpattern.robot.roles.find_joint_roles`),
+the joint PD gains derived from each joint's inertia or given in ``robot.yaml``
+(:func:`runpattern.robot.gains.derive_gains`) under the spec's ``sim.gains``
+(:func:`~.gains.resolve_gains`, checked for discrete stability at the step),
+the stabilised run's height and attitude gains
+(:func:`runpattern.robot.gains.derive_balance_gains`) and the sole rectangle of
+both stabilisers (:func:`runpattern.robot.sole.sole_rectangles`). A new
+controller plugs in here: a ``ControllerKind`` member and a branch of
+:func:`build_controller`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from runpattern.errors import SimulationError
 from runpattern.kinematics.leg_ik import make_leg_ik
 from runpattern.pattern.running import RunningSolution
 from runpattern.pattern.trajectory import GaitKind, Pattern
-from runpattern.robot.description import RobotDescription
+from runpattern.robot.gains import GainTable, derive_balance_gains, derive_gains
 from runpattern.robot.model import RobotModel
+from runpattern.robot.roles import RoleTable
+from runpattern.robot.sole import SoleRectangle as RobotSole
+from runpattern.robot.sole import sole_rectangles
 from runpattern.side import SIDES
 
 from ..backend import SoleRectangle
-from ..joint_roles import LEG_ROLES
+from ..joint_roles import role_of_each_joint
 from ..settings import ControllerKind, ControllerSettings
 from .base import Controller
-from .gains import DEFAULT_GAINS_BY_ROLE, PDGain, resolve_gains
+from .gains import PDGain, check_gains, gains_of_table, resolve_gains
 from .paper import PaperPDController
-from .running import RUNNING_GAINS_BY_ROLE, StabilisedController
+from .running import StabilisedController, StabilisedGains, StabilisedOptions
 from .walking import LegJoints, WalkStabiliser
 
-__all__ = ["ControllerInputs", "build_controller", "controller_gains", "uses_walk_stabiliser"]
+__all__ = [
+    "ControllerInputs",
+    "ankle_sole_rectangle",
+    "build_controller",
+    "controller_gains",
+    "robot_gain_table",
+    "stabilised_gains",
+    "stabilised_options_for_sole",
+    "uses_walk_stabiliser",
+]
 
 
 @dataclass(frozen=True)
@@ -45,20 +67,24 @@ class ControllerInputs:
 
     Attributes:
         robot: The loaded robot model.
+        roles: Its joint roles (:func:`runpattern.robot.roles.find_joint_roles`).
         pattern: The planned gait (every controller's required input).
-        joint_roles: Actuated joint name → role (``l_knee`` → ``knee``), in the
-            references' joint order.
+        joint_names: The simulated joints, in the references' joint order.
+        dt_s: The simulation step in [s] (the gains are checked at it).
+        with_rotors: The simulator models the reflected rotor inertia (the joints'
+            inertia, for the derived gains and their check, includes it).
         gravity_m_s2: g of the pattern in [m/s²].
         running: The running solution (pendulum and placement laws) of a run, else None.
-        sole: The sole rectangle of the simulated feet (the walking stabiliser needs it).
     """
 
     robot: RobotModel
+    roles: RoleTable
     pattern: Pattern
-    joint_roles: Mapping[str, str]
+    joint_names: tuple[str, ...]
+    dt_s: float
+    with_rotors: bool
     gravity_m_s2: float
     running: RunningSolution | None = None
-    sole: SoleRectangle | None = None
 
 
 def uses_walk_stabiliser(kind: ControllerKind, gait: GaitKind) -> bool:
@@ -66,38 +92,127 @@ def uses_walk_stabiliser(kind: ControllerKind, gait: GaitKind) -> bool:
     return kind is ControllerKind.STABILISED and gait is GaitKind.WALK
 
 
-def controller_gains(
-    settings: ControllerSettings, joint_roles: Mapping[str, str], gait: GaitKind
-) -> dict[str, PDGain]:
-    """Per-joint PD gains of the controller the settings select: its table, then overrides.
+def _stabilised_run(settings: ControllerSettings, gait: GaitKind) -> bool:
+    return settings.kind is ControllerKind.STABILISED and gait is GaitKind.RUN
 
-    Args:
-        settings: The controller settings (kind and gain overrides).
-        joint_roles: Actuated joint name → role.
-        gait: The gait it will drive.
+
+def robot_gain_table(settings: ControllerSettings, inputs: ControllerInputs) -> GainTable:
+    """The robot's own gains for the selected controller (derived, ``robot.yaml`` over them).
 
     Raises:
-        SimulationError: An override key names no joint and no role.
+        RobotDescriptionError: A gain of ``robot.yaml`` is unstable at the step.
     """
-    running = settings.kind is ControllerKind.STABILISED and gait is GaitKind.RUN
-    table = RUNNING_GAINS_BY_ROLE if running else DEFAULT_GAINS_BY_ROLE
-    return resolve_gains(joint_roles, table, settings.gains)
+    return derive_gains(
+        inputs.robot,
+        inputs.roles,
+        inputs.dt_s,
+        stabilised_run=_stabilised_run(settings, inputs.pattern.kind),
+        with_rotors=inputs.with_rotors,
+    )
+
+
+def controller_gains(settings: ControllerSettings, inputs: ControllerInputs) -> dict[str, PDGain]:
+    """Per-joint PD gains of the controller the settings select, checked at the step.
+
+    The robot's gains (:func:`robot_gain_table`) under the settings' overrides
+    (``sim.gains``, keyed by role or joint name), in the simulated joints' order.
+
+    Raises:
+        SimulationError: An override key names no joint and no role, or a gain
+            diverges at the step on its joint's inertia (joint and numbers named).
+        RobotDescriptionError: A gain of ``robot.yaml`` is unstable at the step.
+    """
+    table = robot_gain_table(settings, inputs)
+    roles = role_of_each_joint(inputs.roles, inputs.joint_names)
+    robot_gains = gains_of_table(table)
+    gains = resolve_gains(roles, robot_gains, settings.gains)
+    check_gains(gains, table)
+    return gains
+
+
+def stabilised_gains(inputs: ControllerInputs) -> StabilisedGains:
+    """Height and attitude gains of the stabilised run for this robot (derived or robot.yaml)."""
+    balance = derive_balance_gains(inputs.robot, inputs.roles)
+    return StabilisedGains(
+        height_kp_N_m=balance.height_kp_N_m,
+        height_kv_Ns_m=balance.height_kv_Ns_m,
+        attitude_kp_Nm_rad=balance.attitude_kp_Nm_rad,
+        attitude_kv_Nms_rad=balance.attitude_kv_Nms_rad,
+    )
+
+
+def stabilised_options_for_sole(
+    options: StabilisedOptions, soles: Sequence[RobotSole]
+) -> StabilisedOptions:
+    """The options with the sole half sizes of the robot's feet.
+
+    The stance wrench is clipped to a rectangle centred on the sole frame, so
+    each half size is the smaller distance from the sole frame to the edges of
+    both feet (the centre of pressure then stays on the real sole).
+    """
+    half_length = min(min(s.x_max_m, -s.x_min_m) for s in soles)
+    half_width = min(min(s.y_max_m, -s.y_min_m) for s in soles)
+    if half_length <= 0.0 or half_width <= 0.0:
+        raise SimulationError(
+            f"sole frame {soles[0].frame_name!r} lies outside its foot's support "
+            f"rectangle (half sizes {half_length:.4g} m, {half_width:.4g} m)"
+        )
+    return dataclasses.replace(
+        options, sole_half_length_m=half_length, sole_half_width_m=half_width
+    )
+
+
+def ankle_sole_rectangle(inputs: ControllerInputs, soles: Sequence[RobotSole]) -> SoleRectangle:
+    """The walking stabiliser's sole: the support rectangle relative to the ankle joint.
+
+    Its centre is given ahead of and left of the leg's last joint (the ankle), in
+    the sole frame's axes at the zero pose; across the sole it is made symmetric
+    about the ankle, the smaller side on both sides, so one rectangle serves
+    both feet.
+    """
+    robot = inputs.robot
+    q = robot.q_from(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), robot.neutral_joint_angles_rad())
+    centres_x, half_widths = [], []
+    for leg, sole in zip(robot.description.legs, soles, strict=True):
+        pose = robot.frame_pose(q, leg.sole.name)
+        ankle = robot.joint_axis(q, leg.joint_names[-1]).origin_in_world
+        offset = pose.rotation_in_world.T @ (pose.position_in_world - ankle)
+        centre_x = sole.centre_in_sole_m[0]
+        centres_x.append(float(offset[0]) + centre_x)
+        y_offset = float(offset[1])
+        half_widths.append(min(sole.y_max_m + y_offset, -(sole.y_min_m + y_offset)))
+    half_width = min(half_widths)
+    if half_width <= 0.0:
+        raise SimulationError("the ankle lies outside the sole's support rectangle across it")
+    return SoleRectangle(
+        center_x_m=centres_x[0],
+        center_y_m=0.0,
+        half_length_m=min(s.half_length_m for s in soles),
+        half_width_m=half_width,
+    )
 
 
 def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> Controller:
     """The controller of the settings for the inputs' gait (see the module's table).
 
     Raises:
-        SimulationError: A stabilised run without its running solution, a stabilised
-            walk without the sole, or a gain override that names no joint and no role.
+        SimulationError: A stabilised run without its running solution, a gain
+            override that names no joint and no role, or an unstable gain.
+        RobotDescriptionError: The robot's gains, roles or soles cannot be found.
     """
     gait = inputs.pattern.kind
-    gains = controller_gains(settings, inputs.joint_roles, gait)
-    if settings.kind is ControllerKind.STABILISED and gait is GaitKind.RUN:
+    gains = controller_gains(settings, inputs)
+    if _stabilised_run(settings, gait):
         if inputs.running is None:
             raise SimulationError("the stabilised running controller needs the running solution")
+        options = stabilised_options_for_sole(settings.stabilised, sole_rectangles(inputs.robot))
         return StabilisedController(
-            inputs.robot, inputs.running, inputs.pattern, gains, settings.stabilised
+            inputs.robot,
+            inputs.running,
+            inputs.pattern,
+            gains,
+            options,
+            stabilised_gains(inputs),
         )
     legs = None
     if settings.landing_modification and gait is GaitKind.RUN:
@@ -105,19 +220,19 @@ def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> 
     paper_pd = PaperPDController(gains, landing_legs=legs, gravity_m_s2=inputs.gravity_m_s2)
     if not uses_walk_stabiliser(settings.kind, gait):
         return paper_pd
-    if inputs.sole is None:
-        raise SimulationError("the walking stabiliser needs the sole rectangle of the feet")
-    return WalkStabiliser(
-        paper_pd, _stabilised_legs(inputs.robot.description), inputs.sole, settings.walk
-    )
+    sole = ankle_sole_rectangle(inputs, sole_rectangles(inputs.robot))
+    return WalkStabiliser(paper_pd, _stabilised_legs(inputs), sole, settings.walk)
 
 
-def _stabilised_legs(description: RobotDescription) -> list[LegJoints]:
+def _stabilised_legs(inputs: ControllerInputs) -> list[LegJoints]:
     """The (left, right) legs' hip roll, hip pitch, ankle pitch and ankle roll joints."""
-    legs = []
-    for leg in description.legs:
-        role = dict(zip(LEG_ROLES, leg.joint_names, strict=True))
-        legs.append(
-            LegJoints(role["hip_roll"], role["hip_pitch"], role["ankle_pitch"], role["ankle_roll"])
+    roles = inputs.roles
+    return [
+        LegJoints(
+            roles.joint_of(leg.side, "hip_roll"),
+            roles.joint_of(leg.side, "hip_pitch"),
+            roles.joint_of(leg.side, "ankle_pitch"),
+            roles.joint_of(leg.side, "ankle_roll"),
         )
-    return legs
+        for leg in inputs.robot.description.legs
+    ]

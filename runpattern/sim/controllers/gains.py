@@ -1,22 +1,26 @@
-"""Joint PD gains (eq. 23): the role tables and the one resolver every controller uses.
+"""Joint PD gains (eq. 23): the one resolver every controller uses, and its stability check.
 
-A joint's gains come, in this order, from an override keyed by its joint name,
-from the override or table entry keyed by its role (the exact role, else the
-longest key the role contains: ``ankle`` for ``ankle_pitch``), else from
-:data:`FALLBACK_GAIN`. Gains are chosen per role because one damping value
-for every joint fails: kv must stay below about I/dt of each joint's own
-inertia or the light distal joints chatter (docs/controller.md, "Gains").
+A joint's gains come, in this order, from the spec's ``sim.gains`` keyed by its
+joint name, from ``sim.gains`` keyed by a role key (the exact role, else the
+longest key the role contains: ``ankle`` for ``ankle_pitch``), else from the
+robot's own gains: ``robot.yaml``'s ``gains:`` (and, for the stabilised running
+controller, ``stabilised_run.joint_gains``) or, where it says nothing, the gains
+derived from the joint's inertia (:func:`runpattern.robot.gains.derive_gains`,
+docs/robots.md). Every resolved gain is checked for discrete-time stability at
+the simulation step against the joint's inertia (kv·dt/I < 2 and
+kp·dt²/I + 2·kv·dt/I < 4): one damping value for every joint fails, because kv
+must stay below about I/dt of each joint's own inertia (docs/controller.md, "Gains").
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 
-from runpattern.errors import SimulationError
+from runpattern.errors import RobotDescriptionError, SimulationError
+from runpattern.robot.gains import GainTable, check_pd_stability
 
-__all__ = ["DEFAULT_GAINS_BY_ROLE", "FALLBACK_GAIN", "PDGain", "resolve_gains"]
+__all__ = ["PDGain", "check_gains", "gains_of_table", "resolve_gains"]
 
 
 @dataclass(frozen=True)
@@ -32,67 +36,72 @@ class PDGain:
     kv_Nms_rad: float
 
 
-DEFAULT_GAINS_BY_ROLE: Mapping[str, PDGain] = MappingProxyType(
-    {
-        # Gains that held the 117 kg HRP1-class humanoid (docs/controller.md, "Gains").
-        "hip_roll": PDGain(1e4, 100.0),
-        "hip_pitch": PDGain(1e4, 100.0),
-        "knee": PDGain(1e4, 100.0),
-        "hip_yaw": PDGain(5e3, 10.0),
-        "ankle": PDGain(2e3, 4.0),
-        # Arms (about 5 kg each) and trunk joints: kv well under I/dt.
-        "shoulder": PDGain(1e3, 10.0),
-        "elbow": PDGain(5e2, 5.0),
-        "wrist": PDGain(1e2, 1.0),
-        "waist": PDGain(5e3, 50.0),
-        "chest": PDGain(5e3, 50.0),
-        "neck": PDGain(1e2, 1.0),
-        "gripper": PDGain(5e1, 0.5),
-    }
-)
-"""Default gains per joint role; a joint takes the longest key its role contains."""
-
-FALLBACK_GAIN = DEFAULT_GAINS_BY_ROLE["elbow"]
-"""Gains of a joint whose role contains no key (a third-party arm or head joint such as
-``arm_1_joint``): the elbow's, light enough for any arm joint."""
+def gains_of_table(table: GainTable) -> dict[str, PDGain]:
+    """Joint name → gains of the robot's gain table, in its joint order."""
+    return {g.joint_name: PDGain(g.kp_Nm_rad, g.kv_Nms_rad) for g in table.gains}
 
 
 def resolve_gains(
     joint_roles: Mapping[str, str],
-    gains_by_role: Mapping[str, PDGain] = DEFAULT_GAINS_BY_ROLE,
+    robot_gains: Mapping[str, PDGain],
     overrides: Mapping[str, PDGain] | None = None,
 ) -> dict[str, PDGain]:
-    """Per-joint gains from a role table and overrides keyed by role or by joint name.
+    """Per-joint gains: the robot's, under overrides keyed by role or by joint name.
 
     Args:
         joint_roles: Joint name → role (``l_knee`` → ``knee``), every actuated joint.
-        gains_by_role: The controller's role table, e.g. :data:`DEFAULT_GAINS_BY_ROLE`.
-        overrides: Gains over the table, each keyed by a joint name (that joint only)
-            or by a role key (every joint whose role contains it, as the table's keys).
+        robot_gains: Joint name → the robot's gains (derived or from ``robot.yaml``),
+            every joint of ``joint_roles``.
+        overrides: Gains over them, each keyed by a joint name (that joint only)
+            or by a role key (every joint whose role contains it; the longest key
+            a role contains wins).
 
     Returns:
         Joint name → gains, in the order of ``joint_roles``.
 
     Raises:
         SimulationError: An override key is neither a joint name nor contained in any
-            joint's role (the message lists the roles).
+            joint's role (the message lists the roles), or a joint has no gains.
     """
     overrides = dict(overrides or {})
     by_name = {key: gain for key, gain in overrides.items() if key in joint_roles}
-    table = {**gains_by_role, **{k: g for k, g in overrides.items() if k not in by_name}}
+    by_role = {key: gain for key, gain in overrides.items() if key not in by_name}
     roles = {name: role.lower() for name, role in joint_roles.items()}
-    for key in overrides:
-        if key not in by_name and not any(key in role for role in roles.values()):
+    for key in by_role:
+        if not any(key in role for role in roles.values()):
             raise SimulationError(
                 f"gain key {key!r} is neither a joint name nor part of a joint role; "
                 f"roles: {sorted(set(roles.values()))}"
             )
-    keys = sorted(table, key=len, reverse=True)
+    missing = [name for name in roles if name not in robot_gains]
+    if missing:
+        raise SimulationError(f"no gains for joints {missing}")
+    keys = sorted(by_role, key=len, reverse=True)
     gains = {}
     for name, role in roles.items():
         if name in by_name:
             gains[name] = by_name[name]
             continue
         match = next((k for k in keys if k in role), None)
-        gains[name] = table[match] if match is not None else FALLBACK_GAIN
+        gains[name] = by_role[match] if match is not None else robot_gains[name]
     return gains
+
+
+def check_gains(gains: Mapping[str, PDGain], table: GainTable) -> None:
+    """Refuse any gain that diverges at the table's step on the joint's inertia.
+
+    Args:
+        gains: Joint name → the gains a controller will use.
+        table: The robot's gain table (each joint's inertia and the step).
+
+    Raises:
+        SimulationError: kv·dt/I ≥ 2 or kp·dt²/I + 2·kv·dt/I ≥ 4 for a joint (the
+            message names the joint, I, kp, kv, dt and the bound).
+    """
+    for name, gain in gains.items():
+        try:
+            check_pd_stability(
+                name, table[name].inertia_kgm2, gain.kp_Nm_rad, gain.kv_Nms_rad, table.dt_s
+            )
+        except RobotDescriptionError as error:
+            raise SimulationError(str(error)) from None

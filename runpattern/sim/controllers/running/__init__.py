@@ -9,18 +9,10 @@ and :mod:`.swing_planner` (the swing leg), :mod:`.arms` (eq. 24), and
 """
 
 from .controller import StabilisedController
-from .options import (
-    LIGHT_JOINT_GAINS,
-    RUNNING_GAINS_BY_ROLE,
-    ArmSwingMode,
-    StabilisedGains,
-    StabilisedOptions,
-)
+from .options import ArmSwingMode, StabilisedGains, StabilisedOptions
 from .phases import LegMode
 
 __all__ = [
-    "LIGHT_JOINT_GAINS",
-    "RUNNING_GAINS_BY_ROLE",
     "ArmSwingMode",
     "LegMode",
     "StabilisedController",

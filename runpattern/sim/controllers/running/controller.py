@@ -65,8 +65,8 @@ class StabilisedController(Controller):
         solution: The solved running problem (timing, α, ω, placement laws).
         pattern: The solution's pattern (the planned force before the start time).
         joint_gains: PD gains per joint name (swing legs, arms, double support), every
-            actuated joint, e.g. from :func:`~runpattern.sim.controllers.gains.resolve_gains`
-            on :data:`~.options.RUNNING_GAINS_BY_ROLE`.
+            actuated joint, e.g. from
+            :func:`~runpattern.sim.controllers.factory.controller_gains`.
         options: Switches and settings.
         gains: Height and attitude gains.
     """

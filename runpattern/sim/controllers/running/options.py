@@ -8,40 +8,16 @@ what each part was measured to be worth.
 from __future__ import annotations
 
 import enum
-from collections.abc import Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 
 from ...backend import DEFAULT_LATERAL_FRICTION
-from ..gains import DEFAULT_GAINS_BY_ROLE, PDGain
 from .stance_force import SoleLimits
 
 __all__ = [
-    "LIGHT_JOINT_GAINS",
-    "RUNNING_GAINS_BY_ROLE",
     "ArmSwingMode",
     "StabilisedGains",
     "StabilisedOptions",
 ]
-
-LIGHT_JOINT_GAINS: Mapping[str, PDGain] = MappingProxyType(
-    {
-        # kv·dt must stay well under each joint's own inertia I (docs/controller.md):
-        # about the upper arm's axis I ≈ 5e-3 kg·m², about the wrist axes 5e-4 to
-        # 4e-3, the finger 2.5e-4; pybullet has no rotor inertia to add to them.
-        "shoulder_yaw": PDGain(50.0, 0.5),
-        "wrist": PDGain(5.0, 0.05),
-        "gripper": PDGain(2.0, 0.02),
-    }
-)
-"""Gains of the light arm joints, replacing the paper-PD defaults that chatter there."""
-
-
-RUNNING_GAINS_BY_ROLE: Mapping[str, PDGain] = MappingProxyType(
-    {**DEFAULT_GAINS_BY_ROLE, **LIGHT_JOINT_GAINS}
-)
-"""Joint PD gains of the stabilised controller's swing legs, arms and double support,
-by role (:func:`~runpattern.sim.controllers.gains.resolve_gains`)."""
 
 
 class ArmSwingMode(enum.Enum):
@@ -57,7 +33,11 @@ class ArmSwingMode(enum.Enum):
 
 @dataclass(frozen=True)
 class StabilisedGains:
-    """Gains of the stabilised controller.
+    """Height and attitude gains of the stabilised controller.
+
+    The factory derives them for the robot at hand (mass and centroidal inertia,
+    :func:`runpattern.robot.gains.derive_balance_gains`) or takes them from its
+    ``robot.yaml`` (``stabilised_run:``); the defaults are HRP1's.
 
     Attributes:
         height_kp_N_m: CoM height stiffness in stance in [N/m].
@@ -93,8 +73,9 @@ class StabilisedOptions:
         friction_coefficient: Ground friction the controller assumes (dimensionless).
         friction_margin: Share of it the controller uses (dimensionless, ≤ 1).
         sole_margin: Share of the sole's half sizes the centre of pressure may use.
-        sole_half_length_m: Half length of the sole in [m].
-        sole_half_width_m: Half width of the sole in [m].
+        sole_half_length_m: Half length of the sole in [m], about the sole frame
+            (the factory sets it from the robot's feet; the default is HRP1's).
+        sole_half_width_m: Half width of the sole in [m], likewise.
         torsion_radius_m: Torsional friction lever in [m].
         speed_scale: Factor on the commanded speed, making up eq. 14's steady-state
             shortfall (3.3 m/s commanded ran at 2.97 m/s with 1.0, 3.15 with 1.06).
