@@ -1,5 +1,6 @@
 # A slow run (1 m/s) of a third-party humanoid: PAL Robotics TALOS from the
 # example-robot-data package (robots/talos/robot.yaml), the paper's Table 1 timing.
+# Its leg reaches 0.705 m: Froude number v^2/(g l_leg) = 1.0^2/(9.81 * 0.705) = 0.145.
 gravity: 9.81            # [m/s^2]
 robot: ../robots/talos/robot.yaml  # relative to this file
 gait:
@@ -17,4 +18,4 @@ pattern:
   start_time: 0.5        # [s]
   sample_rate: 1000      # [Hz]
 sim:
-  controller: stabilised   # stance force control etc. (README); heading drifts on TALOS (18 deg at 1 m/s)
+  controller: stabilised   # stance force control etc. (README)

@@ -33,7 +33,7 @@ from runpattern.robot.roles import RoleTable, find_joint_roles
 from runpattern.robot.sole import sole_rectangles
 from runpattern.robot.stance import leg_geometry
 from runpattern.side import SIDES
-from runpattern.sim.backend import MASSLESS_ROOT_MASS_KG, robot_load_spec
+from runpattern.sim.backend import MASSLESS_LINK_MASS_KG, robot_load_spec
 from runpattern.sim.controllers.base import Controller, JointReferences
 from runpattern.sim.controllers.factory import (
     ControllerInputs,
@@ -446,10 +446,12 @@ def _rotor_fields(plan: SimulationPlan) -> dict[str, object]:
 
 
 def _mass_fields(plan: SimulationPlan) -> dict[str, object]:
-    """Links loaded as massless (no ``<inertial>``) and the mass pinocchio sees."""
+    """Links without ``<inertial>`` (loaded nearly massless) and the mass pinocchio sees."""
     masses = plan.masses
+    root = plan.robot.description.urdf_names.root_link
+    links = [*([root] if masses.massless_root else []), *masses.massless_links]
     return {
         "robot_mass_pinocchio_kg": plan.robot.total_mass_kg,
-        "massless_links": list(masses.massless_links),
-        "massless_root_mass_kg": MASSLESS_ROOT_MASS_KG if masses.massless_root else None,
+        "massless_links": links,
+        "massless_link_mass_kg": MASSLESS_LINK_MASS_KG if links else None,
     }

@@ -5,7 +5,7 @@
 # Started with `runpattern robot init .../iCubGazeboV2_7/model.urdf`, then: the URDF
 # found in the installed package, the body rotation, soles at the centre of the
 # support rectangle of the URDF's own sole links, the
-# stance for l0 = 0.32 m from `runpattern robot check robots/icub/robot.yaml`.
+# stance for l0 = 0.38 m from `runpattern robot check robots/icub/robot.yaml`.
 name: icub
 urdf: {package_share: iCub, path: robots/iCubGazeboV2_7/model.urdf}
 package_dirs: []
@@ -35,5 +35,5 @@ arms:
              r_wrist_pitch, r_wrist_yaw]
     swing_joints: [r_shoulder_pitch, r_elbow]
     wrist_frame: r_hand
-stance: {foot_spacing_m: 0.150261, knee_bend_rad: -1.456774810790596}
-pendulum: {height_offset_m: 0.13755718280922308}
+stance: {foot_spacing_m: 0.150261, knee_bend_rad: -1.0238259618583228}
+pendulum: {height_offset_m: 0.12788167418862295}  # CoM 0.5079 m above the soles at l0 = 0.38 m

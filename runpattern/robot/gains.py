@@ -53,21 +53,28 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ATTITUDE_GAIN_RULE",
+    "COUPLED_DAMPING_TARGET",
     "DEFAULT_GAIN_RULES",
     "FALLBACK_GAIN_RULE",
+    "GRAVITY_STIFFNESS_FACTOR",
     "HEIGHT_GAIN_RULE",
+    "RULE_GRAVITY_M_S2",
     "YAW_GAIN_RULE",
     "BalanceGains",
     "DerivedGain",
     "GainRule",
     "GainTable",
     "centroidal_inertia_kgm2",
+    "check_coupled_stability",
     "check_pd_stability",
+    "coupled_pd_numbers",
     "derive_balance_gains",
     "derive_gains",
     "discrete_pd_eigenvalues",
     "gains_from_inertia",
+    "gravity_stiffness_floor",
     "joint_inertias_kgm2",
+    "joint_space_inertia_kgm2",
     "nominal_stance_configuration",
 ]
 
@@ -241,6 +248,7 @@ def gains_from_inertia(
     rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
     overrides: Mapping[str, GainOverride] | None = None,
     controller_overrides: Mapping[str, GainOverride] | None = None,
+    kp_floor: Mapping[str, float] | None = None,
 ) -> GainTable:
     """Gains from per-joint inertias: the rule per role, then the overrides, then the check.
 
@@ -252,6 +260,7 @@ def gains_from_inertia(
         overrides: Role or joint name → gains (a joint's own entry wins over its role's).
         controller_overrides: One controller's own gains (``stabilised_run.joint_gains``),
             over ``overrides``, keyed the same way.
+        kp_floor: Joint → least kp of the rule in [N·m/rad] (:func:`gravity_stiffness_floor`).
 
     Returns:
         The checked gains.
@@ -290,7 +299,7 @@ def gains_from_inertia(
             )
         else:
             rule = rules.get(role, FALLBACK_GAIN_RULE)
-            kp = inertia * rule.omega_n_rad_s**2
+            kp = max(inertia * rule.omega_n_rad_s**2, (kp_floor or {}).get(joint, 0.0))
             kv = 2.0 * rule.damping_ratio * inertia * rule.omega_n_rad_s
             source = "rule"
         check_pd_stability(joint, inertia, kp, kv, dt_s)
@@ -382,13 +391,164 @@ def derive_gains(
     inertias = joint_inertias_kgm2(robot, q, with_rotors=with_rotors)
     role_by_joint = {name: roles.role_of(name) for name in robot.joint_names}
     description = robot.description
-    return gains_from_inertia(
+    table = gains_from_inertia(
         inertias,
         role_by_joint,
         dt_s,
         rules,
         description.gain_overrides,
         description.stabilised_run.joint_gains if stabilised_run else None,
+        gravity_stiffness_floor(robot, roles, q),
+    )
+    mass_matrix = joint_space_inertia_kgm2(robot, q, with_rotors=with_rotors)
+    return _within_coupled_bound(table, mass_matrix)
+
+
+#: g of the gravity-stiffness floor, in [m/s²].
+RULE_GRAVITY_M_S2 = 9.81
+#: The floor's margin: a leg joint's kp holds GRAVITY_STIFFNESS_FACTOR times the
+#: whole body's toppling stiffness M·g·h about it (one leg carries the body in
+#: single support). HRP1's hand ankle gains give 2.5 (2000 N·m/rad against
+#: 117 kg · 9.81 · 0.70 m).
+GRAVITY_STIFFNESS_FACTOR = 2.0
+#: Leg roles that carry the body's weight about a horizontal axis.
+_LOAD_ROLES = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+
+
+def gravity_stiffness_floor(robot: RobotModel, roles: RoleTable, q: FloatArray) -> dict[str, float]:
+    """Least kp [N·m/rad] of each load-carrying leg joint: factor · M·g·h.
+
+    h is the height of the whole-body CoM above the joint's origin at q (the
+    nominal stance), M the total mass: the body toppling about the joint by δ
+    loads it with M·g·h·δ, so a PD softer than that cannot hold it up (the
+    swing-inertia rule gave TALOS's ankle pitch 265 N·m/rad against
+    M·g·h = 680 N·m/rad, and the robot fell over in double support).
+    """
+    com = robot.com_in_world(q)
+    weight = robot.total_mass_kg * RULE_GRAVITY_M_S2
+    floor = {}
+    for name in robot.joint_names:
+        if roles.role_of(name) not in _LOAD_ROLES:
+            continue
+        height = float(com[2] - robot.joint_axis(q, name).origin_in_world[2])
+        floor[name] = GRAVITY_STIFFNESS_FACTOR * weight * max(height, 0.0)
+    return floor
+
+
+#: Largest coupled damping number λ_max(dt·M⁻¹·Kv) the derived gains may reach
+#: (half the bound 2): HRP1's hand gains reach 0.19.
+COUPLED_DAMPING_TARGET = 1.0
+#: Share of a mode's weight (eigenvector entry squared) from which a joint takes
+#: part in it and has its derived gains scaled down.
+_MODE_SHARE = 0.02
+#: Most rounds of scaling before giving up (then the check refuses the gains).
+_MAX_SCALING_ROUNDS = 60
+
+
+def joint_space_inertia_kgm2(
+    robot: RobotModel, q: FloatArray, with_rotors: bool = True
+) -> FloatArray:
+    """The free-floating joint-space inertia matrix M(q), (nv, nv) in SI units.
+
+    The base's six coordinates come first; the reflected rotor inertia is added
+    on the diagonal where the simulated joints carry it.
+    """
+    pin = import_pinocchio()
+    model = pin.Model(robot.model)
+    model.armature[:] = 0.0
+    data = model.createData()
+    upper = np.asarray(pin.crba(model, data, q), dtype=float)
+    matrix = np.triu(upper) + np.triu(upper, 1).T
+    if with_rotors:
+        matrix[6:, 6:] += np.diag(robot.armature_kgm2)
+    return matrix
+
+
+def coupled_pd_numbers(
+    mass_matrix: FloatArray, kp_Nm_rad: FloatArray, kv_Nms_rad: FloatArray, dt_s: float
+) -> tuple[float, float]:
+    """(λ_max(dt²·M⁻¹·Kp), λ_max(dt·M⁻¹·Kv)) of all joint PDs together.
+
+    The per-joint bounds (module docstring) hold a joint alone; joints that
+    share a light link (JVRC-1's waist and hip pitches on its pelvis) form modes
+    of a much smaller inertia. With Kp and Kv diagonal over the joints (0 on the
+    free base), the eigenvalues of M⁻¹·K are those of K^½·M⁻¹·K^½ (symmetric),
+    and the joints together are stable when these play the parts of a and b:
+    b < 2 and a + 2b < 4 (exact for Kp ∝ Kv, as the rule gives per role).
+
+    Args:
+        mass_matrix: M (nv, nv), free base first.
+        kp_Nm_rad: Stiffness of each actuated joint (nv − 6,).
+        kv_Nms_rad: Damping of each actuated joint (nv − 6,).
+        dt_s: Step in [s].
+    """
+    inverse = np.linalg.inv(mass_matrix)[6:, 6:]
+    numbers = []
+    for gains, scale in ((kp_Nm_rad, dt_s**2), (kv_Nms_rad, dt_s)):
+        root = np.sqrt(np.asarray(gains, dtype=float))
+        numbers.append(float(np.linalg.eigvalsh(root[:, None] * inverse * root[None, :])[-1]))
+        numbers[-1] *= scale
+    return numbers[0], numbers[1]
+
+
+def _within_coupled_bound(table: GainTable, mass_matrix: FloatArray) -> GainTable:
+    """Scale down the rule's gains of the joints in modes past :data:`COUPLED_DAMPING_TARGET`.
+
+    Gains given in ``robot.yaml`` are kept as given (:func:`check_coupled_stability`
+    then judges them). Each round takes the mode of largest λ(dt·M⁻¹·Kv) and
+    scales kp and kv of its rule-derived joints by target/λ, keeping their ζ·ω_n
+    ratio; the joints' own (diagonal) numbers only fall.
+    """
+    gains = list(table.gains)
+    inverse = np.linalg.inv(mass_matrix)[6:, 6:]
+    free = np.array([g.source == "rule" for g in gains])
+    for _ in range(_MAX_SCALING_ROUNDS):
+        kv = np.array([g.kv_Nms_rad for g in gains])
+        root = np.sqrt(kv)
+        values, vectors = np.linalg.eigh(root[:, None] * inverse * root[None, :])
+        damping = float(values[-1]) * table.dt_s
+        if damping <= COUPLED_DAMPING_TARGET:
+            break
+        share = vectors[:, -1] ** 2
+        members = free & (share >= _MODE_SHARE * share.max())
+        if not members.any():
+            break
+        factor = COUPLED_DAMPING_TARGET / damping
+        for i in np.flatnonzero(members):
+            g = gains[i]
+            kp, kv_i = g.kp_Nm_rad * factor, g.kv_Nms_rad * factor
+            omega, zeta = _achieved(g.inertia_kgm2, kp, kv_i)
+            gains[i] = DerivedGain(
+                g.joint_name, g.role, g.inertia_kgm2, kp, kv_i, "rule (coupled)", omega, zeta
+            )
+        free = np.array([g.source.startswith("rule") for g in gains])
+    return GainTable(gains=tuple(gains), dt_s=table.dt_s)
+
+
+def check_coupled_stability(
+    joint_names: tuple[str, ...] | list[str],
+    mass_matrix: FloatArray,
+    kp_Nm_rad: FloatArray,
+    kv_Nms_rad: FloatArray,
+    dt_s: float,
+) -> None:
+    """Refuse joint PDs that diverge together (:func:`coupled_pd_numbers`).
+
+    Raises:
+        RobotDescriptionError: λ_max(dt·M⁻¹·Kv) ≥ 2 or λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv)
+            ≥ 4; the message names the joints that take the largest part in the mode.
+    """
+    a, b = coupled_pd_numbers(mass_matrix, kp_Nm_rad, kv_Nms_rad, dt_s)
+    if b < _DAMPING_BOUND and a + 2.0 * b < _SUM_BOUND:
+        return
+    inverse = np.linalg.inv(mass_matrix)[6:, 6:]
+    root = np.sqrt(np.asarray(kv_Nms_rad, dtype=float))
+    vector = np.linalg.eigh(root[:, None] * inverse * root[None, :])[1][:, -1]
+    joints = [joint_names[i] for i in np.argsort(-(vector**2))[:4]]
+    raise RobotDescriptionError(
+        f"joints {', '.join(joints)}: PD unstable together at dt = {dt_s:.4g} s: "
+        f"λ_max(dt·M⁻¹·Kv) = {b:.4g} (bound 2), λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv) = "
+        f"{a + 2.0 * b:.4g} (bound 4); lower their kv"
     )
 
 

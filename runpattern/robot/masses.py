@@ -4,12 +4,12 @@ A URDF link without ``<inertial>`` is massless to pinocchio but gets a default
 1 kg and a 1 kg·m² diagonal inertia in pybullet (``URDF_USE_INERTIA_FROM_FILE``
 or not), so the two simulations of one robot weigh differently without a word.
 This module reads the URDF's XML (no pybullet, no pinocchio), lists those links,
-and says what the simulator backend must do: load them as massless (e.g.
-``changeDynamics(body, link, mass=0, localInertiaDiagonal=(0, 0, 0))`` for each
-of :attr:`MassCheck.massless_links`). A massless *root* link is listed apart
-(:attr:`MassCheck.massless_root`): pybullet treats a base of mass 0 as fixed in
-the world, so the backend must not zero it (load with
-``URDF_MERGE_FIXED_LINKS`` or keep a negligible mass instead).
+and says what the simulator backend must do: load them as nearly massless
+(``changeDynamics(body, link, mass=1e-3, localInertiaDiagonal=(1e-6,) * 3)`` for
+each of :attr:`MassCheck.massless_links`: links of mass and inertia 0 made
+JVRC-1's multibody diverge within 10 ms). A massless *root* link is listed
+apart (:attr:`MassCheck.massless_root`): pybullet treats a base of mass 0 as
+fixed in the world, so it gets the same negligible mass.
 
 A URDF whose links all have zero mass is refused: it cannot be simulated.
 """
@@ -60,9 +60,9 @@ class MassCheck:
     Attributes:
         urdf_path: The URDF read.
         links: Every link, in file order.
-        massless_links: Non-root links without ``<inertial>``: load them with mass 0.
+        massless_links: Non-root links without ``<inertial>``: load them nearly massless.
         massless_root: Whether the root link has no ``<inertial>`` (pybullet: 1 kg;
-            it must not be zeroed, a base of mass 0 is fixed in pybullet).
+            it must not get 0, a base of mass 0 is fixed in pybullet).
         findings: Warning-level sentences for the user, empty when both agree.
     """
 
@@ -152,10 +152,10 @@ def check_link_masses(urdf_path: Path, source: Path | None = None) -> MassCheck:
             f"{count} link(s) without <inertial>: pinocchio sees "
             f"{check.pinocchio_mass_kg:.2f} kg, pybullet would load "
             f"{check.pybullet_default_mass_kg:.2f} kg (1 kg each); the simulator loads "
-            f"them as massless: {', '.join(massless) or '(none)'}"
+            f"them as nearly massless (1 g each): {', '.join(massless) or '(none)'}"
             + (
-                "; the root link has none either: it is kept at pybullet's 1 kg "
-                "(a massless base is fixed in pybullet) unless fixed links are merged"
+                "; the root link has none either: it gets 1 g too (a base of mass 0 "
+                "is fixed in pybullet)"
                 if massless_root
                 else ""
             )

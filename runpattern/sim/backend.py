@@ -32,8 +32,8 @@ if TYPE_CHECKING:
     from runpattern.robot.description import FrameSpec, RobotDescription
 
 __all__ = [
-    "MASSLESS_ROOT_INERTIA_KGM2",
-    "MASSLESS_ROOT_MASS_KG",
+    "MASSLESS_LINK_INERTIA_KGM2",
+    "MASSLESS_LINK_MASS_KG",
     "Backend",
     "BaseState",
     "ContactPoint",
@@ -62,12 +62,13 @@ DEFAULT_SOLVER_ITERATIONS = 50
 STANDARD_GRAVITY_M_S2 = 9.81
 """Gravitational acceleration in [m/s^2]."""
 
-MASSLESS_ROOT_MASS_KG = 1e-3
-"""Mass in [kg] given to a root link without ``<inertial>`` (pybullet fixes a base of
-mass 0 in the world); pinocchio sees 0 there, so the totals differ by this much."""
+MASSLESS_LINK_MASS_KG = 1e-3
+"""Mass in [kg] given to a link without ``<inertial>`` (pinocchio sees 0, pybullet
+would load 1 kg): a base of mass 0 is fixed in pybullet, and links of mass 0 made
+the multibody diverge; the totals then differ by this much per such link."""
 
-MASSLESS_ROOT_INERTIA_KGM2 = 1e-6
-"""Principal inertia in [kg·m²] given to such a root link about each axis."""
+MASSLESS_LINK_INERTIA_KGM2 = 1e-6
+"""Principal inertia in [kg·m²] given to such a link about each axis (pybullet: 1)."""
 
 
 @dataclass(frozen=True)
@@ -99,10 +100,9 @@ class RobotLoadSpec:
         fixed_base: Weld the base to the world (tests, benches).
         rotors: Motor rotors to model behind geared joints (reflected inertia,
             see :mod:`runpattern.sim.rotor_inertia`); empty for none.
-        massless_links: Non-root links without ``<inertial>``: loaded with mass 0
-            (pybullet would give each 1 kg and 1 kg·m²).
-        massless_root: The root link has no ``<inertial>``: it is given
-            :data:`MASSLESS_ROOT_MASS_KG` (a base of mass 0 is fixed in pybullet).
+        massless_links: Non-root links without ``<inertial>``: loaded with
+            :data:`MASSLESS_LINK_MASS_KG` (pybullet would give each 1 kg and 1 kg·m²).
+        massless_root: The root link has no ``<inertial>``: it is loaded the same way.
         body_rotation_in_root_xyzw: Orientation (x, y, z, w) of the body frame in the
             root link's frame: the base pose is read and set in the body frame
             (identity when they coincide; see ``body_frame_rotation_rpy_rad``).

@@ -39,8 +39,8 @@ from numpy.typing import NDArray
 from runpattern.errors import SimulationError
 
 from .backend import (
-    MASSLESS_ROOT_INERTIA_KGM2,
-    MASSLESS_ROOT_MASS_KG,
+    MASSLESS_LINK_INERTIA_KGM2,
+    MASSLESS_LINK_MASS_KG,
     MAX_DT_S,
     Backend,
     BaseState,
@@ -212,16 +212,21 @@ class PybulletBackend(Backend):
             return self._load_urdf_file(path, spec.fixed_base)
 
     def _load_urdf_file(self, path: Path, fixed_base: bool) -> int:
-        """Load one URDF file with the inertia from the file."""
+        """Load one URDF file with the inertia from the file.
+
+        pybullet's own warnings (one per link without ``<inertial>``, which the
+        load spec's ``massless_links`` fix and ``summary.json`` lists) are silenced.
+        """
         try:
-            return int(
-                self._call(
-                    "loadURDF",
-                    str(path),
-                    flags=self._p.URDF_USE_INERTIA_FROM_FILE,
-                    useFixedBase=fixed_base,
+            with _quiet_c_output():
+                return int(
+                    self._call(
+                        "loadURDF",
+                        str(path),
+                        flags=self._p.URDF_USE_INERTIA_FROM_FILE,
+                        useFixedBase=fixed_base,
+                    )
                 )
-            )
         except self._p.error as exc:
             raise SimulationError(f"pybullet cannot load {str(path)!r}: {exc}") from exc
 
@@ -325,26 +330,22 @@ class PybulletBackend(Backend):
             ) from None
 
     def _zero_massless_links(self, spec: RobotLoadSpec) -> None:
-        """Load links without ``<inertial>`` as massless (pybullet gives them 1 kg, 1 kg·m²).
+        """Load links without ``<inertial>`` as nearly massless (pybullet: 1 kg, 1 kg·m²).
 
-        A root without one gets :data:`MASSLESS_ROOT_MASS_KG`: pybullet fixes a base
-        of mass 0 in the world.
+        Each gets :data:`MASSLESS_LINK_MASS_KG` and :data:`MASSLESS_LINK_INERTIA_KGM2`:
+        pybullet fixes a base of mass 0 in the world, and links of mass and inertia
+        0 made JVRC-1 blow up within 10 ms (base speed ±11 m/s, even under plain PD).
         """
-        for name in spec.massless_links:
-            self._call(
-                "changeDynamics",
-                self._robot,
-                self._link_index(name),
-                mass=0.0,
-                localInertiaDiagonal=(0.0, 0.0, 0.0),
-            )
+        links = [self._link_index(name) for name in spec.massless_links]
         if spec.massless_root:
+            links.append(BASE_LINK_INDEX)
+        for link in links:
             self._call(
                 "changeDynamics",
                 self._robot,
-                BASE_LINK_INDEX,
-                mass=MASSLESS_ROOT_MASS_KG,
-                localInertiaDiagonal=(MASSLESS_ROOT_INERTIA_KGM2,) * 3,
+                link,
+                mass=MASSLESS_LINK_MASS_KG,
+                localInertiaDiagonal=(MASSLESS_LINK_INERTIA_KGM2,) * 3,
             )
 
     def _configure_links(self) -> None:

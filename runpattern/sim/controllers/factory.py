@@ -29,11 +29,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from runpattern.errors import SimulationError
+from runpattern.errors import RobotDescriptionError, SimulationError
 from runpattern.kinematics.leg_ik import make_leg_ik
 from runpattern.pattern.running import RunningSolution
 from runpattern.pattern.trajectory import GaitKind, Pattern
-from runpattern.robot.gains import GainTable, derive_balance_gains, derive_gains
+from runpattern.robot.gains import (
+    GainTable,
+    check_coupled_stability,
+    derive_balance_gains,
+    derive_gains,
+    joint_space_inertia_kgm2,
+    nominal_stance_configuration,
+)
 from runpattern.robot.model import RobotModel
 from runpattern.robot.roles import RoleTable
 from runpattern.robot.sole import SoleRectangle as RobotSole
@@ -127,7 +134,27 @@ def controller_gains(settings: ControllerSettings, inputs: ControllerInputs) -> 
     robot_gains = gains_of_table(table)
     gains = resolve_gains(roles, robot_gains, settings.gains)
     check_gains(gains, table)
+    _check_coupled(gains, inputs, table)
     return gains
+
+
+def _check_coupled(gains: dict[str, PDGain], inputs: ControllerInputs, table: GainTable) -> None:
+    """Refuse gains whose joints diverge together at the step (light links between them)."""
+    robot = inputs.robot
+    q = nominal_stance_configuration(robot, inputs.roles)
+    mass_matrix = joint_space_inertia_kgm2(robot, q, with_rotors=inputs.with_rotors)
+    own = gains_of_table(table)
+    chosen = [gains.get(name, own[name]) for name in robot.joint_names]
+    try:
+        check_coupled_stability(
+            robot.joint_names,
+            mass_matrix,
+            np.array([g.kp_Nm_rad for g in chosen]),
+            np.array([g.kv_Nms_rad for g in chosen]),
+            inputs.dt_s,
+        )
+    except RobotDescriptionError as error:
+        raise SimulationError(str(error)) from None
 
 
 def stabilised_gains(inputs: ControllerInputs) -> StabilisedGains:

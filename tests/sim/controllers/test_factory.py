@@ -1,4 +1,5 @@
-"""The controller factory: which controller each setting builds, and sim.gains in every one."""
+"""The controller factory: which controller each setting builds, the robot's gains and soles,
+and sim.gains in every one."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import pytest
 from runpattern.errors import SimulationError
 from runpattern.pattern.running import RunningSolution, generate_running_pattern
 from runpattern.pattern.trajectory import GaitKind
+from runpattern.robot.roles import find_joint_roles
 from runpattern.sim.backend import SoleRectangle
 from runpattern.sim.controllers import (
     ControllerInputs,
@@ -21,13 +23,17 @@ from runpattern.sim.controllers import (
     WalkStabiliser,
     build_controller,
 )
-from runpattern.sim.controllers.gains import DEFAULT_GAINS_BY_ROLE
-from runpattern.sim.controllers.running import LIGHT_JOINT_GAINS
-from runpattern.sim.joint_roles import role_of_each_joint
+from runpattern.sim.controllers.factory import controller_gains
 from runpattern.sim.settings import ControllerKind, ControllerSettings
 
 ROBOT_YAML = Path(__file__).resolve().parents[3] / "robots" / "hrp1" / "robot.yaml"
-SOLE = SoleRectangle(0.03, 0.0, 0.12, 0.07)
+#: HRP1's box foot (0.24 x 0.14 m) centred under the ankle, as the backend reads it.
+SOLE = SoleRectangle(0.0, 0.0, 0.12, 0.07)
+#: HRP1's robot.yaml gains (robots/hrp1/build_urdf.py): hip pitch, and shoulder yaw
+#: for every controller and for the stabilised run.
+HIP_PITCH = PDGain(1e4, 100.0)
+SHOULDER_YAW = PDGain(1e3, 10.0)
+SHOULDER_YAW_RUNNING = PDGain(50.0, 0.5)
 #: Overrides of the spec's sim.gains: one by role, one by joint name.
 OVERRIDES = {"knee": PDGain(1234.0, 5.5), "l_hip_pitch": PDGain(77.0, 0.7)}
 
@@ -43,11 +49,13 @@ def robot():
 def run_inputs(robot, table1_solution: RunningSolution) -> ControllerInputs:
     return ControllerInputs(
         robot=robot,
+        roles=find_joint_roles(robot),
         pattern=generate_running_pattern(table1_solution),
-        joint_roles=role_of_each_joint(robot.description, robot.joint_names),
+        joint_names=robot.joint_names,
+        dt_s=1e-3,
+        with_rotors=True,
         gravity_m_s2=9.81,
         running=table1_solution,
-        sole=SOLE,
     )
 
 
@@ -120,26 +128,40 @@ def test_sim_gains_reach_every_controller_by_role_and_by_joint_name(
     i = names.index("l_hip_pitch")  # by joint name: that joint only
     assert (kp[i], kv[i]) == (77.0, 0.7)
     i = names.index("r_hip_pitch")
-    hip = DEFAULT_GAINS_BY_ROLE["hip_pitch"]
-    assert (kp[i], kv[i]) == (hip.kp_Nm_rad, hip.kv_Nms_rad)
+    assert (kp[i], kv[i]) == (HIP_PITCH.kp_Nm_rad, HIP_PITCH.kv_Nms_rad)
 
 
-def test_without_overrides_each_controller_keeps_its_own_table(robot, run_inputs) -> None:
+def test_without_overrides_each_controller_keeps_the_robots_own_gains(robot, run_inputs) -> None:
     refs = _references(robot)
     i = list(refs.joint_names).index("l_shoulder_yaw")
     paper = _gains_after_reset(build_controller(ControllerSettings(), run_inputs), refs)
     running = _gains_after_reset(
         build_controller(ControllerSettings(ControllerKind.STABILISED), run_inputs), refs
     )
-    assert paper[0][i] == DEFAULT_GAINS_BY_ROLE["shoulder"].kp_Nm_rad
-    assert running[0][i] == LIGHT_JOINT_GAINS["shoulder_yaw"].kp_Nm_rad
+    assert paper[0][i] == SHOULDER_YAW.kp_Nm_rad  # robot.yaml gains:
+    assert running[0][i] == SHOULDER_YAW_RUNNING.kp_Nm_rad  # stabilised_run.joint_gains
 
 
-def test_what_a_controller_cannot_be_built_on_is_refused(run_inputs, walk_inputs) -> None:
+def test_the_stabilised_run_takes_hrp1s_balance_gains_and_sole(run_inputs) -> None:
+    controller = build_controller(ControllerSettings(ControllerKind.STABILISED), run_inputs)
+    assert isinstance(controller, StabilisedController)
+    assert controller.gains.height_kp_N_m == 2.0e4
+    assert controller.gains.attitude_kv_Nms_rad == (150.0, 150.0, 40.0)
+    assert controller.options.sole_half_length_m == pytest.approx(0.12, abs=1e-12)
+    assert controller.options.sole_half_width_m == pytest.approx(0.07, abs=1e-12)
+
+
+def test_an_unstable_override_is_refused_naming_the_joint(run_inputs) -> None:
+    # HRP1's ankle roll carries I ≈ 0.186 kg·m² (rotor included): kv = 400 gives
+    # kv·dt/I ≈ 2.15 ≥ 2 at 1 ms.
+    settings = ControllerSettings(gains={"l_ankle_roll": PDGain(2e3, 400.0)})
+    with pytest.raises(SimulationError, match=r"l_ankle_roll.*kv·dt/I"):
+        controller_gains(settings, run_inputs)
+
+
+def test_what_a_controller_cannot_be_built_on_is_refused(run_inputs) -> None:
     stabilised = ControllerSettings(ControllerKind.STABILISED)
     with pytest.raises(SimulationError, match="running solution"):
         build_controller(stabilised, dataclasses.replace(run_inputs, running=None))
-    with pytest.raises(SimulationError, match="sole"):
-        build_controller(stabilised, dataclasses.replace(walk_inputs, sole=None))
     with pytest.raises(SimulationError, match="'tail'"):
         build_controller(ControllerSettings(gains={"tail": PDGain(1, 1)}), run_inputs)

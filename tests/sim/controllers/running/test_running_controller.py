@@ -59,13 +59,14 @@ def hopping():
 
 
 def _controller(hopping, options=None):
-    from runpattern.sim.controllers.gains import resolve_gains
-    from runpattern.sim.controllers.running import RUNNING_GAINS_BY_ROLE, StabilisedController
-    from runpattern.sim.joint_roles import role_of_each_joint
+    from runpattern.robot.gains import derive_gains
+    from runpattern.robot.roles import find_joint_roles
+    from runpattern.sim.controllers.gains import gains_of_table
+    from runpattern.sim.controllers.running import StabilisedController
 
     robot, solution, pattern, references = hopping
-    roles = role_of_each_joint(robot.description, references.joint_names)
-    gains = resolve_gains(roles, RUNNING_GAINS_BY_ROLE)
+    table = derive_gains(robot, find_joint_roles(robot), 1e-3, stabilised_run=True)
+    gains = gains_of_table(table)
     return StabilisedController(robot, solution, pattern, gains, options)
 
 

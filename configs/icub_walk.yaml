@@ -1,0 +1,25 @@
+# Walking of a third-party humanoid: iCub (robots/icub/robot.yaml) at 0.4 m/s,
+# ZMP preview control on the cart-table model, as configs/hrp1_walk.yaml, with the
+# robot's own gains (derived from its joint inertias, or its robot.yaml's) and its
+# own sole. com_height: its nominal stance's CoM height (runpattern robot check).
+gravity: 9.81              # [m/s^2]
+robot: ../robots/icub/robot.yaml  # relative to this file
+gait:
+  kind: walk
+  speed: 0.4               # [m/s]
+  step_period: 0.5         # one step, double + single support [s]
+  double_support_ratio: 0.2
+  step_width: 0.15         # lateral distance between the feet [m]
+  swing_height: 0.04       # [m]
+  steps: 24                # first and last are half steps
+  com_height: 0.5079        # whole-body CoM height [m]
+  arm_swing_gain: -0.6     # k_arm (eq. 24)
+preview:
+  window: 1.6              # [s]
+  weight_zmp_error: 1.0    # Qe
+  weight_jerk: 1.0e-6      # R
+pattern:
+  start_time: 2.0          # standing before and after [s]
+  sample_rate: 1000        # [Hz]
+sim:
+  controller: stabilised
