@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help venv run figure8 reference check-reference test lint format bench clean
+.PHONY: help venv run run-robots figure8 reference check-reference test lint format bench clean
 
 # The reproduction: Table 1 running and the 0.5 m/s walking baseline on the HRP1-class robot.
 RUN_SPEC := configs/hrp1_run.yaml
@@ -31,6 +31,18 @@ run: $(STAMP)  ## The paper's reproduction: solve, simulate run and walk, report
 	$(BIN)/runpattern simulate $(WALK_SPEC) --out $(RUNS)/hrp1_walk
 	$(BIN)/runpattern report $(RUNS)/hrp1_run --baseline $(RUNS)/hrp1_walk --out $(REPORT)
 	$(MAKE) --no-print-directory figure8
+
+# Robots nobody tuned for: each runs (stabilised) and walks with only its robot.yaml
+# and specs; reports go to reports/<robot>/ (the walk is the report's baseline).
+THIRD_PARTY_ROBOTS := talos jvrc1 icub
+
+run-robots: $(STAMP)  ## Run, walk and report each third-party robot into reports/<robot>/
+	@for robot in $(THIRD_PARTY_ROBOTS); do \
+		$(BIN)/runpattern simulate configs/$${robot}_run.yaml --out $(RUNS)/$${robot}_run --quiet; \
+		$(BIN)/runpattern simulate configs/$${robot}_walk.yaml --out $(RUNS)/$${robot}_walk --quiet; \
+		$(BIN)/runpattern report $(RUNS)/$${robot}_run --baseline $(RUNS)/$${robot}_walk \
+			--out reports/$${robot} || exit $$?; \
+	done
 
 figure8: $(STAMP)  ## Figure 8 analog: paper-mode hopping with and without the landing modification
 	$(BIN)/runpattern simulate $(HOP_SPEC) --out $(RUNS)/hrp1_hop --quiet

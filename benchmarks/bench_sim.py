@@ -26,10 +26,19 @@ from runpattern.robot.actuators import load_actuator_table
 from runpattern.robot.description import load_robot_description
 from runpattern.sim.backend import robot_load_spec
 from runpattern.sim.controllers.base import Controller, JointReferences
-from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.gains import PDGain, gains_by_role
 from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import InitialState, simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
+
+#: HRP1's hand gains by role (robots/hrp1/robot.yaml), for the test biped's joints.
+HAND_GAINS = {
+    "hip_yaw": PDGain(5e3, 10.0),
+    "hip_roll": PDGain(1e4, 100.0),
+    "hip_pitch": PDGain(1e4, 100.0),
+    "knee": PDGain(1e4, 100.0),
+    "ankle": PDGain(2e3, 4.0),
+}
 
 ROBOT_YAML = Path(__file__).resolve().parents[1] / "robots" / "hrp1" / "robot.yaml"
 SETTLE_S = 0.5
@@ -73,7 +82,7 @@ def settle(backend: PybulletBackend) -> tuple[InitialState, np.ndarray]:
     height = 1.0 - float(backend.link_position_in_world("l_sole")[2]) + 1e-3
     refs = JointReferences.constant(joints, q, (0.0, 0.0, height), SETTLE_S, backend.dt_s)
     result = simulate(
-        backend, PaperPDController(resolve_gains({name: name for name in joints})), refs
+        backend, PaperPDController(gains_by_role({name: name for name in joints}, HAND_GAINS)), refs
     )
     if result.fall is not None:
         raise SystemExit(f"settling failed: {result.fall}")

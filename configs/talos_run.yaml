@@ -1,10 +1,11 @@
-# A slow run (1 m/s) of a third-party humanoid: PAL Robotics TALOS from the
+# A slow run (1.05 m/s) of a third-party humanoid: PAL Robotics TALOS from the
 # example-robot-data package (robots/talos/robot.yaml), the paper's Table 1 timing.
-# Its leg reaches 0.705 m: Froude number v^2/(g l_leg) = 1.0^2/(9.81 * 0.705) = 0.145.
+# Its leg reaches 0.705 m: Froude number v^2/(g l_leg) = 1.05^2/(9.81 * 0.705) = 0.159
+# commanded (it ran 1.015 m/s: 0.149).
 gravity: 9.81            # [m/s^2]
 robot: ../robots/talos/robot.yaml  # relative to this file
 gait:
-  speed: 1.0             # [m/s]
+  speed: 1.05            # [m/s]
   support_time: 0.18     # T_support [s]
   flight_time: 0.12      # T_flight [s]
   leg_length: 0.521      # l0 [m]
@@ -19,3 +20,8 @@ pattern:
   sample_rate: 1000      # [Hz]
 sim:
   controller: stabilised   # stance force control etc. (README)
+  stabilised:
+    # Eq. 24's arm counter-swing at 0.5 x k_arm (HRP1: 1.5): with 1.5 the arms
+    # over-turn TALOS's trunk (peak heading 11.3 deg at 1 m/s), 0.75 gives 5.9 deg,
+    # 0.5 gives 4.5 deg at 1.05 m/s (docs/robots.md).
+    arm_swing_scale: 0.5

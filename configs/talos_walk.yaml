@@ -23,3 +23,22 @@ pattern:
   sample_rate: 1000        # [Hz]
 sim:
   controller: stabilised
+  # The stabiliser's stance-ankle damping (HRP1: 1000 N·m·s/rad at full load on a
+  # 0.15 kg·m² ankle, rotor included) is bounded here by the light feet: the
+  # ankles' own inertia is 0.009-0.026 kg·m² (no rotors), kv·dt/I < 2 leaves about
+  # 9 N·m·s/rad over the derived PD (`runpattern robot check`).
+  walk_ankle_kv: 8.0       # [N·m·s/rad], at full load
+  # Stiff stance joints, as configs/hrp1_walk.yaml, within each joint's discrete
+  # bound and the coupled one (`simulate` refuses kv = 200 at hips and knees:
+  # lambda_max(dt M^-1 Kv) = 3.3 > 2). TALOS still falls (see docs/robots.md).
+  gains:
+    hip_yaw: {kp: 20000.0, kv: 20.0}
+    hip_roll: {kp: 100000.0, kv: 50.0}
+    hip_pitch: {kp: 100000.0, kv: 50.0}
+    knee: {kp: 100000.0, kv: 50.0}
+    ankle_pitch: {kp: 30000.0, kv: 10.0}
+    ankle_roll: {kp: 10000.0, kv: 5.0}
+  # Trunk attitude feedback on the stance hips (HRP1: 5000 N·m/rad, 500 N·m·s/rad):
+  # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
+  walk_attitude_kp: 2000.0  # [N·m/rad]
+  walk_attitude_kv: 100.0    # [N·m·s/rad]

@@ -189,9 +189,10 @@ def _check_reach(robot: RobotModel, roles: RoleTable, solution: GaitSolution) ->
             raise SpecError(
                 "gait.leg_length",
                 leg_length,
-                f"the {leg.side} leg of {robot.description.name!r} reaches "
-                f"{geometry.leg_length_min_m:.3f}-{geometry.leg_length_max_m:.3f} m (hip-pitch to "
-                "ankle-pitch axis over the knee's limits; `runpattern robot check`)",
+                f"the {leg.side} leg cannot reach it at t = 0 s (the pattern starts at l0): "
+                f"{robot.description.name!r} reaches {geometry.leg_length_min_m:.3f}-"
+                f"{geometry.leg_length_max_m:.3f} m (hip-pitch to ankle-pitch axis over the "
+                "knee's limits; `runpattern robot check`)",
             )
 
 

@@ -81,3 +81,21 @@ def test_yaml_loads_unchanged_without_the_new_sections(biped: Path):
     assert "roles" not in data and "gains" not in data and "sole" not in data
     description = RobotModel.load(biped).description
     assert description.role_overrides == {} and description.sole_override is None
+
+
+def test_the_backend_loads_a_link_without_inertial_nearly_massless(biped: Path):
+    from runpattern.sim.backend import MASSLESS_LINK_MASS_KG, robot_load_spec
+    from runpattern.sim.pybullet_backend import PybulletBackend
+
+    robot = RobotModel.load(biped)
+    spec = robot_load_spec(robot.description, None)
+    assert spec.massless_links == ("imu",)
+    backend = PybulletBackend()
+    try:
+        backend.load_robot(spec)
+        # pybullet alone would load 23 kg (imu at 1 kg); the backend gives imu 1 g.
+        assert backend.robot_mass_kg == pytest.approx(
+            robot.total_mass_kg + MASSLESS_LINK_MASS_KG, abs=1e-9
+        )
+    finally:
+        backend.close()

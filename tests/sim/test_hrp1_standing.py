@@ -9,9 +9,12 @@ import pytest
 
 from runpattern.robot.actuators import load_actuator_table
 from runpattern.robot.description import load_robot_description
+from runpattern.robot.gains import derive_gains
+from runpattern.robot.model import RobotModel
+from runpattern.robot.roles import find_joint_roles
 from runpattern.sim.backend import robot_load_spec
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.gains import gains_of_table
 from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
@@ -52,7 +55,9 @@ def test_hrp1_stands_two_seconds_under_paper_pd(hrp1):
     hrp1.reset((0.0, 0.0, 1.0), (0, 0, 0, 1), q)
     height = 1.0 - float(hrp1.link_position_in_world("l_sole")[2]) + 1e-3
     refs = JointReferences.constant(joints, q, (0.0, 0.0, height), 2.0, hrp1.dt_s)
-    result = simulate(hrp1, PaperPDController(resolve_gains({name: name for name in joints})), refs)
+    robot = RobotModel.load(ROBOT_YAML)
+    gains = gains_of_table(derive_gains(robot, find_joint_roles(robot), hrp1.dt_s))
+    result = simulate(hrp1, PaperPDController(gains), refs)
     log = result.log
     assert result.fall is None
     assert hrp1.robot_mass_kg == pytest.approx(117.0)  # kg, the paper's HRP1

@@ -5,11 +5,20 @@ import pytest
 
 from runpattern.errors import SimulationError
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.gains import PDGain, resolve_gains
+from runpattern.sim.controllers.gains import PDGain, gains_by_role
 from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import LoopOptions, simulate
 from runpattern.sim.recorder import log_columns
 from runpattern.sim.snapshots import CameraSettings
+
+#: HRP1's hand gains by role (robots/hrp1/robot.yaml), for the test biped's joints.
+HAND_GAINS = {
+    "hip_yaw": PDGain(5e3, 10.0),
+    "hip_roll": PDGain(1e4, 100.0),
+    "hip_pitch": PDGain(1e4, 100.0),
+    "knee": PDGain(1e4, 100.0),
+    "ankle": PDGain(2e3, 4.0),
+}
 
 
 def _standing_refs(backend, crouch, duration_s):
@@ -28,7 +37,7 @@ def test_biped_stands_under_pd_with_rotor_inertia(make_biped, crouch):
     options = LoopOptions(snapshot_times_s=(0.0, 0.5), camera=CameraSettings(32, 24))
     result = simulate(
         backend,
-        PaperPDController(resolve_gains({name: name for name in backend.joint_names})),
+        PaperPDController(gains_by_role({name: name for name in backend.joint_names}, HAND_GAINS)),
         refs,
         options=options,
         progress=lambda t, total: calls.append((t, total)),
@@ -52,7 +61,7 @@ def test_same_gains_without_rotors_shake_the_light_biped_down(make_biped, crouch
     refs = _standing_refs(backend, crouch, 1.0)
     result = simulate(
         backend,
-        PaperPDController(resolve_gains({name: name for name in backend.joint_names})),
+        PaperPDController(gains_by_role({name: name for name in backend.joint_names}, HAND_GAINS)),
         refs,
     )
     assert result.fall is not None
@@ -61,7 +70,9 @@ def test_same_gains_without_rotors_shake_the_light_biped_down(make_biped, crouch
 def test_record_every_thins_the_log(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 0.1)
-    controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
+    controller = PaperPDController(
+        gains_by_role({name: name for name in backend.joint_names}, HAND_GAINS)
+    )
     result = simulate(backend, controller, refs, options=LoopOptions(record_every=10))
     assert len(result.log) == 10
     np.testing.assert_allclose(result.log["t"], np.arange(10) * 0.01, atol=1e-12)
@@ -71,7 +82,7 @@ def test_unpowered_biped_falls_and_the_run_stops(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 3.0)
     controller = PaperPDController(
-        resolve_gains({name: name for name in backend.joint_names}, {"": _zero_gain()})
+        gains_by_role({name: name for name in backend.joint_names}, {"": _zero_gain()})
     )
     result = simulate(backend, controller, refs)
     assert result.fall is not None
@@ -84,7 +95,7 @@ def test_run_goes_on_after_a_fall_when_asked(make_biped, crouch):
     backend = make_biped()
     refs = _standing_refs(backend, crouch, 1.0)
     controller = PaperPDController(
-        resolve_gains({name: name for name in backend.joint_names}, {"": _zero_gain()})
+        gains_by_role({name: name for name in backend.joint_names}, {"": _zero_gain()})
     )
     options = LoopOptions(stop_on_fall=False, record_every=100)
     result = simulate(backend, controller, refs, options=options)

@@ -9,7 +9,7 @@ import pytest
 from runpattern.errors import SimulationError
 from runpattern.sim.backend import ContactPoint
 from runpattern.sim.controllers.base import JointReferences
-from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.gains import PDGain, gains_by_role
 from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.loop import simulate
 from runpattern.sim.recorder import log_columns
@@ -23,6 +23,15 @@ from runpattern.sim.zmp import (
     support_polygon,
     zmp_summary,
 )
+
+#: HRP1's hand gains by role (robots/hrp1/robot.yaml), for the test biped's joints.
+HAND_GAINS = {
+    "hip_yaw": PDGain(5e3, 10.0),
+    "hip_roll": PDGain(1e4, 100.0),
+    "hip_pitch": PDGain(1e4, 100.0),
+    "knee": PDGain(1e4, 100.0),
+    "ankle": PDGain(2e3, 4.0),
+}
 
 # A 0.24 × 0.14 m sole centred at (0.3, -0.1): its four corners.
 SOLE_CORNERS = [(0.42, -0.03), (0.18, -0.03), (0.18, -0.17), (0.42, -0.17)]
@@ -162,7 +171,9 @@ def test_standing_biped_zmp_is_under_its_centre_of_mass(make_biped, crouch):
     q, height = crouch()
     refs = JointReferences.constant(backend.joint_names, q, (0.0, 0.0, height + 1e-3), 2.0, 1e-3)
     planned = ZmpReference(np.array([0.0, 2.0]), np.array([[0.01, 0.0], [0.01, 0.0]]))
-    controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
+    controller = PaperPDController(
+        gains_by_role({name: name for name in backend.joint_names}, HAND_GAINS)
+    )
     result = simulate(backend, controller, refs, zmp_reference=planned)
     log = result.log
     assert list(log.columns) == log_columns(backend.joint_names, with_zmp=True)
@@ -182,7 +193,9 @@ def test_running_logs_keep_their_columns(make_biped, crouch):
     backend = make_biped(rotors=True)
     q, height = crouch()
     refs = JointReferences.constant(backend.joint_names, q, (0.0, 0.0, height + 1e-3), 0.01, 1e-3)
-    controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
+    controller = PaperPDController(
+        gains_by_role({name: name for name in backend.joint_names}, HAND_GAINS)
+    )
     log = simulate(backend, controller, refs).log
     assert list(log.columns) == log_columns(backend.joint_names)
     assert not set(ZMP_COLUMNS) & set(log.columns)

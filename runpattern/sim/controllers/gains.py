@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from runpattern.errors import RobotDescriptionError, SimulationError
 from runpattern.robot.gains import GainTable, check_pd_stability
 
-__all__ = ["PDGain", "check_gains", "gains_of_table", "resolve_gains"]
+__all__ = ["PDGain", "check_gains", "gains_by_role", "gains_of_table", "resolve_gains"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,24 @@ class PDGain:
 def gains_of_table(table: GainTable) -> dict[str, PDGain]:
     """Joint name → gains of the robot's gain table, in its joint order."""
     return {g.joint_name: PDGain(g.kp_Nm_rad, g.kv_Nms_rad) for g in table.gains}
+
+
+def gains_by_role(joint_roles: Mapping[str, str], table: Mapping[str, PDGain]) -> dict[str, PDGain]:
+    """Per-joint gains from a table keyed by role keys (the longest key a role contains).
+
+    For tests and benches on models without a robot description.
+
+    Raises:
+        SimulationError: A joint's role contains no key of the table.
+    """
+    keys = sorted(table, key=len, reverse=True)
+    gains = {}
+    for name, role in joint_roles.items():
+        match = next((k for k in keys if k in role.lower()), None)
+        if match is None:
+            raise SimulationError(f"joint {name!r} (role {role!r}) matches no key of {keys}")
+        gains[name] = table[match]
+    return gains
 
 
 def resolve_gains(

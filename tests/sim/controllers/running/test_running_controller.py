@@ -64,7 +64,7 @@ def _controller(hopping, options=None):
     from runpattern.sim.controllers.gains import gains_of_table
     from runpattern.sim.controllers.running import StabilisedController
 
-    robot, solution, pattern, references = hopping
+    robot, solution, pattern, _ = hopping
     table = derive_gains(robot, find_joint_roles(robot), 1e-3, stabilised_run=True)
     gains = gains_of_table(table)
     return StabilisedController(robot, solution, pattern, gains, options)

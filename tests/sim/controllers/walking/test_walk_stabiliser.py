@@ -14,7 +14,7 @@ from runpattern.sim.backend import (
     SoleRectangle,
 )
 from runpattern.sim.controllers.base import Controller, JointReferences
-from runpattern.sim.controllers.gains import resolve_gains
+from runpattern.sim.controllers.gains import PDGain
 from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.controllers.walking import (
     LegJoints,
@@ -200,8 +200,17 @@ def test_ankle_pitch_torque_sets_the_cop_as_the_bound_assumes(make_biped, crouch
     backend = make_biped(rotors=True)
     q, height = crouch()
     refs = JointReferences.constant(backend.joint_names, q, (0.0, 0.0, height + 1e-3), 1.5, 1e-3)
+    # HRP1's hand gains by role (its robot.yaml), for the test biped's joints.
+    hand = {
+        "hip_yaw": PDGain(5e3, 10.0),
+        "hip_roll": PDGain(1e4, 100.0),
+        "hip_pitch": PDGain(1e4, 100.0),
+        "knee": PDGain(1e4, 100.0),
+        "ankle": PDGain(2e3, 4.0),
+    }
+    gains = {n: next(g for k, g in hand.items() if k in n) for n in backend.joint_names}
     controller = _Pushed(
-        PaperPDController(resolve_gains({name: name for name in backend.joint_names})),
+        PaperPDController(gains),
         backend,
         20.0,
     )
