@@ -41,7 +41,7 @@ run-robots: $(STAMP)  ## Run, walk and report each third-party robot into report
 		$(BIN)/runpattern simulate configs/$${robot}_run.yaml --out $(RUNS)/$${robot}_run --quiet; \
 		$(BIN)/runpattern simulate configs/$${robot}_walk.yaml --out $(RUNS)/$${robot}_walk --quiet; \
 		$(BIN)/runpattern report $(RUNS)/$${robot}_run --baseline $(RUNS)/$${robot}_walk \
-			--out reports/$${robot} || exit $$?; \
+			--out reports/$${robot} --allow-fallen || exit $$?; \
 	done
 
 figure8: $(STAMP)  ## Figure 8 analog: paper-mode hopping with and without the landing modification
