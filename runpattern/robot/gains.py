@@ -52,16 +52,29 @@ if TYPE_CHECKING:
     from .roles import RoleTable
 
 __all__ = [
+    "ATTITUDE_GAIN_RULE",
+    "COUPLED_DAMPING_TARGET",
     "DEFAULT_GAIN_RULES",
     "FALLBACK_GAIN_RULE",
+    "GRAVITY_STIFFNESS_FACTOR",
+    "HEIGHT_GAIN_RULE",
+    "RULE_GRAVITY_M_S2",
+    "YAW_GAIN_RULE",
+    "BalanceGains",
     "DerivedGain",
     "GainRule",
     "GainTable",
+    "centroidal_inertia_kgm2",
+    "check_coupled_stability",
     "check_pd_stability",
+    "coupled_pd_numbers",
+    "derive_balance_gains",
     "derive_gains",
     "discrete_pd_eigenvalues",
     "gains_from_inertia",
+    "gravity_stiffness_floor",
     "joint_inertias_kgm2",
+    "joint_space_inertia_kgm2",
     "nominal_stance_configuration",
 ]
 
@@ -234,6 +247,8 @@ def gains_from_inertia(
     dt_s: float,
     rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
     overrides: Mapping[str, GainOverride] | None = None,
+    controller_overrides: Mapping[str, GainOverride] | None = None,
+    kp_floor: Mapping[str, float] | None = None,
 ) -> GainTable:
     """Gains from per-joint inertias: the rule per role, then the overrides, then the check.
 
@@ -243,6 +258,9 @@ def gains_from_inertia(
         dt_s: Simulation step in [s].
         rules: Role → (ω_n, ζ); a role without a rule takes :data:`FALLBACK_GAIN_RULE`.
         overrides: Role or joint name → gains (a joint's own entry wins over its role's).
+        controller_overrides: One controller's own gains (``stabilised_run.joint_gains``),
+            over ``overrides``, keyed the same way.
+        kp_floor: Joint → least kp of the rule in [N·m/rad] (:func:`gravity_stiffness_floor`).
 
     Returns:
         The checked gains.
@@ -251,10 +269,23 @@ def gains_from_inertia(
         RobotDescriptionError: A gain is unstable at dt (joint and numbers named).
     """
     overrides = overrides or {}
+    controller = controller_overrides or {}
     gains = []
     for joint, inertia in inertia_by_joint_kgm2.items():
         role = role_by_joint[joint]
-        if joint in overrides:
+        if joint in controller:
+            kp, kv, source = (
+                controller[joint].kp_Nm_rad,
+                controller[joint].kv_Nms_rad,
+                "robot.yaml stabilised_run joint",
+            )
+        elif role in controller:
+            kp, kv, source = (
+                controller[role].kp_Nm_rad,
+                controller[role].kv_Nms_rad,
+                "robot.yaml stabilised_run role",
+            )
+        elif joint in overrides:
             kp, kv, source = (
                 overrides[joint].kp_Nm_rad,
                 overrides[joint].kv_Nms_rad,
@@ -268,7 +299,7 @@ def gains_from_inertia(
             )
         else:
             rule = rules.get(role, FALLBACK_GAIN_RULE)
-            kp = inertia * rule.omega_n_rad_s**2
+            kp = max(inertia * rule.omega_n_rad_s**2, (kp_floor or {}).get(joint, 0.0))
             kv = 2.0 * rule.damping_ratio * inertia * rule.omega_n_rad_s
             source = "rule"
         check_pd_stability(joint, inertia, kp, kv, dt_s)
@@ -298,7 +329,9 @@ def nominal_stance_configuration(robot: RobotModel, roles: RoleTable) -> FloatAr
     return robot.q_from(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), angles)
 
 
-def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
+def joint_inertias_kgm2(
+    robot: RobotModel, q: FloatArray, with_rotors: bool = True
+) -> dict[str, float]:
     """Each actuated joint's diagonal joint-space inertia at q, rotor included, in [kg·m²].
 
     The CRBA is computed on a copy of the model without armature; the reflected
@@ -309,6 +342,8 @@ def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
     Args:
         robot: The loaded robot.
         q: Configuration (nq,).
+        with_rotors: Add the reflected rotor inertia (False when the simulator
+            does not model the rotors: the joint then holds its links only).
 
     Returns:
         Joint → inertia, in the robot's joint order.
@@ -318,7 +353,7 @@ def joint_inertias_kgm2(robot: RobotModel, q: FloatArray) -> dict[str, float]:
     model.armature[:] = 0.0
     data = model.createData()
     mass_matrix = np.asarray(pin.crba(model, data, q), dtype=float)
-    rotor = robot.armature_kgm2
+    rotor = robot.armature_kgm2 if with_rotors else np.zeros(robot.n_joints)
     return {
         name: float(mass_matrix[6 + i, 6 + i] + rotor[i])
         for i, name in enumerate(robot.joint_names)
@@ -330,6 +365,9 @@ def derive_gains(
     roles: RoleTable,
     dt_s: float,
     rules: Mapping[str, GainRule] = DEFAULT_GAIN_RULES,
+    *,
+    stabilised_run: bool = False,
+    with_rotors: bool = True,
 ) -> GainTable:
     """The gains of every actuated joint of a robot, ``robot.yaml``'s ``gains:`` applied.
 
@@ -338,6 +376,10 @@ def derive_gains(
         roles: Its joint roles.
         dt_s: Simulation step in [s].
         rules: Role → (ω_n, ζ).
+        stabilised_run: The gains of the stabilised running controller:
+            ``robot.yaml``'s ``stabilised_run.joint_gains`` over ``gains:``.
+        with_rotors: The simulated joints carry their reflected rotor inertia
+            (False: I is the links' alone, for the rule and the check).
 
     Returns:
         The checked gains.
@@ -346,8 +388,249 @@ def derive_gains(
         RobotDescriptionError: A gain is unstable at dt (joint and numbers named).
     """
     q = nominal_stance_configuration(robot, roles)
-    inertias = joint_inertias_kgm2(robot, q)
+    inertias = joint_inertias_kgm2(robot, q, with_rotors=with_rotors)
     role_by_joint = {name: roles.role_of(name) for name in robot.joint_names}
-    return gains_from_inertia(
-        inertias, role_by_joint, dt_s, rules, robot.description.gain_overrides
+    description = robot.description
+    table = gains_from_inertia(
+        inertias,
+        role_by_joint,
+        dt_s,
+        rules,
+        description.gain_overrides,
+        description.stabilised_run.joint_gains if stabilised_run else None,
+        gravity_stiffness_floor(robot, roles, q),
+    )
+    mass_matrix = joint_space_inertia_kgm2(robot, q, with_rotors=with_rotors)
+    return _within_coupled_bound(table, mass_matrix)
+
+
+#: g of the gravity-stiffness floor, in [m/s²].
+RULE_GRAVITY_M_S2 = 9.81
+#: The floor's margin: a leg joint's kp holds GRAVITY_STIFFNESS_FACTOR times the
+#: whole body's toppling stiffness M·g·h about it (one leg carries the body in
+#: single support). HRP1's hand ankle gains give 2.5 (2000 N·m/rad against
+#: 117 kg · 9.81 · 0.70 m).
+GRAVITY_STIFFNESS_FACTOR = 2.0
+#: Leg roles that carry the body's weight about a horizontal axis.
+_LOAD_ROLES = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+
+
+def gravity_stiffness_floor(robot: RobotModel, roles: RoleTable, q: FloatArray) -> dict[str, float]:
+    """Least kp [N·m/rad] of each load-carrying leg joint: factor · M·g·h.
+
+    h is the height of the whole-body CoM above the joint's origin at q (the
+    nominal stance), M the total mass: the body toppling about the joint by δ
+    loads it with M·g·h·δ, so a PD softer than that cannot hold it up (the
+    swing-inertia rule gave TALOS's ankle pitch 265 N·m/rad against
+    M·g·h = 680 N·m/rad, and the robot fell over in double support).
+    """
+    com = robot.com_in_world(q)
+    weight = robot.total_mass_kg * RULE_GRAVITY_M_S2
+    floor = {}
+    for name in robot.joint_names:
+        if roles.role_of(name) not in _LOAD_ROLES:
+            continue
+        height = float(com[2] - robot.joint_axis(q, name).origin_in_world[2])
+        floor[name] = GRAVITY_STIFFNESS_FACTOR * weight * max(height, 0.0)
+    return floor
+
+
+#: Largest coupled damping number λ_max(dt·M⁻¹·Kv) the derived gains may reach
+#: (half the bound 2): HRP1's hand gains reach 0.19.
+COUPLED_DAMPING_TARGET = 1.0
+#: Share of a mode's weight (eigenvector entry squared) from which a joint takes
+#: part in it and has its derived gains scaled down.
+_MODE_SHARE = 0.02
+#: Most rounds of scaling before giving up (then the check refuses the gains).
+_MAX_SCALING_ROUNDS = 60
+
+
+def joint_space_inertia_kgm2(
+    robot: RobotModel, q: FloatArray, with_rotors: bool = True
+) -> FloatArray:
+    """The free-floating joint-space inertia matrix M(q), (nv, nv) in SI units.
+
+    The base's six coordinates come first; the reflected rotor inertia is added
+    on the diagonal where the simulated joints carry it.
+    """
+    pin = import_pinocchio()
+    model = pin.Model(robot.model)
+    model.armature[:] = 0.0
+    data = model.createData()
+    upper = np.asarray(pin.crba(model, data, q), dtype=float)
+    matrix = np.triu(upper) + np.triu(upper, 1).T
+    if with_rotors:
+        matrix[6:, 6:] += np.diag(robot.armature_kgm2)
+    return matrix
+
+
+def coupled_pd_numbers(
+    mass_matrix: FloatArray, kp_Nm_rad: FloatArray, kv_Nms_rad: FloatArray, dt_s: float
+) -> tuple[float, float]:
+    """(λ_max(dt²·M⁻¹·Kp), λ_max(dt·M⁻¹·Kv)) of all joint PDs together.
+
+    The per-joint bounds (module docstring) hold a joint alone; joints that
+    share a light link (JVRC-1's waist and hip pitches on its pelvis) form modes
+    of a much smaller inertia. With Kp and Kv diagonal over the joints (0 on the
+    free base), the eigenvalues of M⁻¹·K are those of K^½·M⁻¹·K^½ (symmetric),
+    and the joints together are stable when these play the parts of a and b:
+    b < 2 and a + 2b < 4 (exact for Kp ∝ Kv, as the rule gives per role).
+
+    Args:
+        mass_matrix: M (nv, nv), free base first.
+        kp_Nm_rad: Stiffness of each actuated joint (nv − 6,).
+        kv_Nms_rad: Damping of each actuated joint (nv − 6,).
+        dt_s: Step in [s].
+    """
+    inverse = np.linalg.inv(mass_matrix)[6:, 6:]
+    numbers = []
+    for gains, scale in ((kp_Nm_rad, dt_s**2), (kv_Nms_rad, dt_s)):
+        root = np.sqrt(np.asarray(gains, dtype=float))
+        numbers.append(float(np.linalg.eigvalsh(root[:, None] * inverse * root[None, :])[-1]))
+        numbers[-1] *= scale
+    return numbers[0], numbers[1]
+
+
+def _within_coupled_bound(table: GainTable, mass_matrix: FloatArray) -> GainTable:
+    """Scale down the rule's gains of the joints in modes past :data:`COUPLED_DAMPING_TARGET`.
+
+    Gains given in ``robot.yaml`` are kept as given (:func:`check_coupled_stability`
+    then judges them). Each round takes the mode of largest λ(dt·M⁻¹·Kv) and
+    scales kp and kv of its rule-derived joints by target/λ, keeping their ζ·ω_n
+    ratio; the joints' own (diagonal) numbers only fall.
+    """
+    gains = list(table.gains)
+    inverse = np.linalg.inv(mass_matrix)[6:, 6:]
+    free = np.array([g.source == "rule" for g in gains])
+    for _ in range(_MAX_SCALING_ROUNDS):
+        kv = np.array([g.kv_Nms_rad for g in gains])
+        root = np.sqrt(kv)
+        values, vectors = np.linalg.eigh(root[:, None] * inverse * root[None, :])
+        damping = float(values[-1]) * table.dt_s
+        if damping <= COUPLED_DAMPING_TARGET:
+            break
+        share = vectors[:, -1] ** 2
+        members = free & (share >= _MODE_SHARE * share.max())
+        if not members.any():
+            break
+        factor = COUPLED_DAMPING_TARGET / damping
+        for i in np.flatnonzero(members):
+            g = gains[i]
+            kp, kv_i = g.kp_Nm_rad * factor, g.kv_Nms_rad * factor
+            omega, zeta = _achieved(g.inertia_kgm2, kp, kv_i)
+            gains[i] = DerivedGain(
+                g.joint_name, g.role, g.inertia_kgm2, kp, kv_i, "rule (coupled)", omega, zeta
+            )
+        free = np.array([g.source.startswith("rule") for g in gains])
+    return GainTable(gains=tuple(gains), dt_s=table.dt_s)
+
+
+def check_coupled_stability(
+    joint_names: tuple[str, ...] | list[str],
+    mass_matrix: FloatArray,
+    kp_Nm_rad: FloatArray,
+    kv_Nms_rad: FloatArray,
+    dt_s: float,
+) -> None:
+    """Refuse joint PDs that diverge together (:func:`coupled_pd_numbers`).
+
+    Raises:
+        RobotDescriptionError: λ_max(dt·M⁻¹·Kv) ≥ 2 or λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv)
+            ≥ 4; the message names the joints that take the largest part in the mode.
+    """
+    a, b = coupled_pd_numbers(mass_matrix, kp_Nm_rad, kv_Nms_rad, dt_s)
+    if b < _DAMPING_BOUND and a + 2.0 * b < _SUM_BOUND:
+        return
+    inverse = np.linalg.inv(mass_matrix)[6:, 6:]
+    root = np.sqrt(np.asarray(kv_Nms_rad, dtype=float))
+    vector = np.linalg.eigh(root[:, None] * inverse * root[None, :])[1][:, -1]
+    joints = [joint_names[i] for i in np.argsort(-(vector**2))[:4]]
+    raise RobotDescriptionError(
+        f"joints {', '.join(joints)}: PD unstable together at dt = {dt_s:.4g} s: "
+        f"λ_max(dt·M⁻¹·Kv) = {b:.4g} (bound 2), λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv) = "
+        f"{a + 2.0 * b:.4g} (bound 4); lower their kv"
+    )
+
+
+@dataclass(frozen=True)
+class BalanceGains:
+    """Whole-body gains of the stabilised running controller's stance.
+
+    Attributes:
+        height_kp_N_m: CoM height stiffness in [N/m].
+        height_kv_Ns_m: CoM height damping in [N·s/m].
+        attitude_kp_Nm_rad: Trunk roll, pitch, yaw stiffness (3,) in [N·m/rad].
+        attitude_kv_Nms_rad: Trunk roll, pitch, yaw damping (3,) in [N·m·s/rad].
+        source: ``rule`` or ``robot.yaml`` (per part: ``height``, ``attitude``).
+    """
+
+    height_kp_N_m: float
+    height_kv_Ns_m: float
+    attitude_kp_Nm_rad: tuple[float, float, float]
+    attitude_kv_Nms_rad: tuple[float, float, float]
+    source: str
+
+
+#: CoM height loop in stance: the mass M on a spring of M·ω² (ω = 13 rad/s, about
+#: half the pattern's support oscillation of 24 rad/s, Table 1) damped at ζ = 0.65;
+#: HRP1's hand gains (2e4 N/m, 2e3 N·s/m on 117 kg) give 13.1 rad/s and 0.65.
+HEIGHT_GAIN_RULE = GainRule(13.0, 0.65)
+#: Trunk roll and pitch by stance-foot moments: the centroidal inertia about the
+#: CoM at the nominal stance, closed at ω = 12.8 rad/s, ζ = 0.48 (HRP1's hand
+#: gains, 2000 N·m/rad and 150 N·m·s/rad on 12.3 kg·m², give 12.8 and 0.48).
+ATTITUDE_GAIN_RULE = GainRule(12.8, 0.48)
+#: Yaw: HRP1's hand gains (400 N·m/rad, 40 N·m·s/rad on 3.3 kg·m²) give 11.0 rad/s, 0.55.
+YAW_GAIN_RULE = GainRule(11.0, 0.55)
+
+
+def centroidal_inertia_kgm2(robot: RobotModel, q: FloatArray) -> FloatArray:
+    """Diagonal of the whole-body inertia about the CoM at q (x, y, z), (3,) in [kg·m²]."""
+    pin = import_pinocchio()
+    model = robot.model
+    data = model.createData()
+    pin.ccrba(model, data, q, np.zeros(model.nv))
+    return np.asarray(np.diag(np.asarray(data.Ig.inertia, dtype=float)), dtype=float)
+
+
+def derive_balance_gains(robot: RobotModel, roles: RoleTable) -> BalanceGains:
+    """Height and attitude gains for the robot's mass and inertia, ``robot.yaml`` applied.
+
+    kp = m·ω², kv = 2ζ·m·ω with m the total mass (height) or the centroidal
+    inertia about each axis at the nominal stance (attitude), and ω, ζ from
+    :data:`HEIGHT_GAIN_RULE`, :data:`ATTITUDE_GAIN_RULE` (roll, pitch) and
+    :data:`YAW_GAIN_RULE`; ``stabilised_run.height`` / ``.attitude`` replace them.
+
+    Args:
+        robot: The loaded robot.
+        roles: Its joint roles (for the nominal stance).
+
+    Returns:
+        The gains.
+    """
+    given = robot.description.stabilised_run
+    mass = robot.total_mass_kg
+    sources = []
+    if given.height_kp_N_m is not None and given.height_kv_Ns_m is not None:
+        height = (given.height_kp_N_m, given.height_kv_Ns_m)
+        sources.append("height: robot.yaml")
+    else:
+        height = _rule_gain(mass, HEIGHT_GAIN_RULE)
+        sources.append("height: rule")
+    if given.attitude_kp_Nm_rad is not None and given.attitude_kv_Nms_rad is not None:
+        kp, kv = given.attitude_kp_Nm_rad, given.attitude_kv_Nms_rad
+        sources.append("attitude: robot.yaml")
+    else:
+        inertia = centroidal_inertia_kgm2(robot, nominal_stance_configuration(robot, roles))
+        rules = (ATTITUDE_GAIN_RULE, ATTITUDE_GAIN_RULE, YAW_GAIN_RULE)
+        pairs = [_rule_gain(float(i), rule) for i, rule in zip(inertia, rules, strict=True)]
+        kp = (pairs[0][0], pairs[1][0], pairs[2][0])
+        kv = (pairs[0][1], pairs[1][1], pairs[2][1])
+        sources.append("attitude: rule")
+    return BalanceGains(height[0], height[1], kp, kv, ", ".join(sources))
+
+
+def _rule_gain(inertia: float, rule: GainRule) -> tuple[float, float]:
+    return (
+        inertia * rule.omega_n_rad_s**2,
+        2.0 * rule.damping_ratio * inertia * rule.omega_n_rad_s,
     )

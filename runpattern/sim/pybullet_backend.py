@@ -45,6 +45,8 @@ from numpy.typing import NDArray
 from runpattern.errors import SimulationError
 
 from .backend import (
+    MASSLESS_LINK_INERTIA_KGM2,
+    MASSLESS_LINK_MASS_KG,
     MAX_DT_S,
     Backend,
     BaseState,
@@ -213,9 +215,13 @@ class PybulletBackend(Backend):
         original = spec.urdf_path.read_text(encoding="utf-8")
         self._limits = urdf_joint_limits(original, spec.joint_names)
         self._reflected_kg_m2 = reflected_inertia_kg_m2(spec.joint_names, spec.rotors)
-        # urdf_with_rotors also makes mesh paths absolute, so the copy loads from anywhere.
+        # urdf_with_rotors also makes mesh paths (relative, package://) absolute, so the
+        # copy loads from anywhere.
         text = urdf_with_rotors(
-            urdf_without_limits(original, spec.joint_names), spec.rotors, spec.urdf_path.parent
+            urdf_without_limits(original, spec.joint_names),
+            spec.rotors,
+            spec.urdf_path.parent,
+            spec.package_dirs,
         )
         # pybullet loads only from files: an internal copy, removed right after loading.
         with tempfile.TemporaryDirectory(prefix="runpattern-urdf-") as folder:
@@ -225,16 +231,21 @@ class PybulletBackend(Backend):
             return self._load_urdf_file(path, spec.fixed_base, spec.urdf_path)
 
     def _load_urdf_file(self, path: Path, fixed_base: bool, original: Path) -> int:
-        """Load one URDF file with the inertia from the file (errors name the original)."""
+        """Load one URDF file with the inertia from the file (errors name the original).
+
+        pybullet's own warnings (one per link without ``<inertial>``, which the
+        load spec's ``massless_links`` fix and ``summary.json`` lists) are silenced.
+        """
         try:
-            return int(
-                self._call(
-                    "loadURDF",
-                    str(path),
-                    flags=self._p.URDF_USE_INERTIA_FROM_FILE,
-                    useFixedBase=fixed_base,
+            with _quiet_c_output():
+                return int(
+                    self._call(
+                        "loadURDF",
+                        str(path),
+                        flags=self._p.URDF_USE_INERTIA_FROM_FILE,
+                        useFixedBase=fixed_base,
+                    )
                 )
-            )
         except self._p.error as exc:
             raise SimulationError(f"pybullet cannot load {str(original)!r}: {exc}") from exc
 
@@ -360,10 +371,30 @@ class PybulletBackend(Backend):
                 f"valid choices: {sorted(self._link_index_by_name)}"
             ) from None
 
+    def _zero_massless_links(self, spec: RobotLoadSpec) -> None:
+        """Load links without ``<inertial>`` as nearly massless (pybullet: 1 kg, 1 kg·m²).
+
+        Each gets :data:`MASSLESS_LINK_MASS_KG` and :data:`MASSLESS_LINK_INERTIA_KGM2`:
+        pybullet fixes a base of mass 0 in the world, and links of mass and inertia
+        0 made JVRC-1 blow up within 10 ms (base speed ±11 m/s, even under plain PD).
+        """
+        links = [self._link_index(name) for name in spec.massless_links]
+        if spec.massless_root:
+            links.append(BASE_LINK_INDEX)
+        for link in links:
+            self._call(
+                "changeDynamics",
+                self._robot,
+                link,
+                mass=MASSLESS_LINK_MASS_KG,
+                localInertiaDiagonal=(MASSLESS_LINK_INERTIA_KGM2,) * 3,
+            )
+
     def _configure_links(self) -> None:
         """Zero damping and unit friction on all links; read masses and the base inertial frame."""
         self._mass_kg = 0.0
         spec = self._require_robot()
+        self._zero_massless_links(spec)
         rotor_links = {self._link_index(rotor.rotor_link_name) for rotor in spec.rotors}
         for link in [BASE_LINK_INDEX, *range(self._call("getNumJoints", self._robot))]:
             self._call(
@@ -378,8 +409,17 @@ class PybulletBackend(Backend):
             if link not in rotor_links:
                 self._mass_kg += float(self._call("getDynamicsInfo", self._robot, link)[0])
         info = self._call("getDynamicsInfo", self._robot, BASE_LINK_INDEX)
-        self._base_inertial_position_in_link = np.asarray(info[3], dtype=float)
-        self._base_inertial_orientation_xyzw = np.asarray(info[4], dtype=float)
+        # The base pose is spoken of in the body frame B = root link L rotated by
+        # body_rotation_in_root_xyzw: the inertial frame's pose in B is B⁻¹L · (in L).
+        body_in_root = spec.body_rotation_in_root_xyzw
+        root_in_body = self._call("invertTransform", (0.0, 0.0, 0.0), body_in_root)
+        position, orientation = self._call(
+            "multiplyTransforms", root_in_body[0], root_in_body[1], info[3], info[4]
+        )
+        if tuple(body_in_root) == (0.0, 0.0, 0.0, 1.0):
+            position, orientation = info[3], info[4]
+        self._base_inertial_position_in_link = np.asarray(position, dtype=float)
+        self._base_inertial_orientation_xyzw = np.asarray(orientation, dtype=float)
         self._inertial_to_link = self._call(
             "invertTransform",
             self._base_inertial_position_in_link.tolist(),
@@ -513,7 +553,11 @@ class PybulletBackend(Backend):
         )
         self._call("resetBasePositionAndOrientation", self._robot, position, orientation)
         omega = np.asarray(base_angular_velocity_in_world, dtype=float)
-        offset = self._rotate(orientation, -self._base_inertial_position_in_link)
+        # The inertial origin in the base frame, rotated by the base frame's orientation.
+        offset = self._rotate(
+            np.asarray(base_orientation_xyzw, dtype=float).tolist(),
+            -self._base_inertial_position_in_link,
+        )
         # v_com = v_link + ω × (com − link origin); offset is (link origin − com).
         v_com = np.asarray(base_linear_velocity_in_world, dtype=float) - _cross(omega, offset)
         self._call("resetBaseVelocity", self._robot, v_com.tolist(), omega.tolist())

@@ -215,21 +215,42 @@ def _rotor_elements(joint: ET.Element, rotor: GearedRotor) -> tuple[ET.Element, 
     return link, rotor_joint
 
 
-def _absolute_mesh_paths(root: ET.Element, mesh_dir: Path) -> None:
-    """Make relative mesh file names absolute, so the copy loads from anywhere."""
+#: URI scheme of ROS package paths in URDF mesh file names.
+PACKAGE_URI_PREFIX = "package://"
+
+
+def _absolute_mesh_paths(
+    root: ET.Element, mesh_dir: Path, package_dirs: Sequence[Path] = ()
+) -> None:
+    """Make relative and ``package://`` mesh file names absolute, so the copy loads from anywhere.
+
+    ``package://NAME/rest`` becomes the first ``DIR/NAME/rest`` that exists among
+    ``package_dirs``; one found nowhere is left for pybullet's own search.
+    """
     for mesh in root.iter("mesh"):
         filename = mesh.get("filename", "")
-        if filename and "://" not in filename and not Path(filename).is_absolute():
+        if filename.startswith(PACKAGE_URI_PREFIX):
+            relative = filename[len(PACKAGE_URI_PREFIX) :]
+            found = next((d / relative for d in package_dirs if (d / relative).is_file()), None)
+            if found is not None:
+                mesh.set("filename", str(found.resolve()))
+        elif filename and "://" not in filename and not Path(filename).is_absolute():
             mesh.set("filename", str((mesh_dir / filename).resolve()))
 
 
-def urdf_with_rotors(urdf_text: str, rotors: Sequence[GearedRotor], urdf_dir: Path) -> str:
+def urdf_with_rotors(
+    urdf_text: str,
+    rotors: Sequence[GearedRotor],
+    urdf_dir: Path,
+    package_dirs: Sequence[Path] = (),
+) -> str:
     """A copy of a URDF with one rotor link and joint per geared joint.
 
     Args:
         urdf_text: The robot's URDF.
         rotors: Rotors to add.
         urdf_dir: Folder of the original URDF (relative mesh paths are made absolute).
+        package_dirs: Folders searched for ``package://`` mesh URIs (made absolute too).
 
     Raises:
         SimulationError: The URDF does not parse, or a rotor's joint is missing or not rotating.
@@ -251,7 +272,7 @@ def urdf_with_rotors(urdf_text: str, rotors: Sequence[GearedRotor], urdf_dir: Pa
                 f"a rotor needs one of {ROTATING_JOINT_TYPES}"
             )
         root.extend(_rotor_elements(joint, rotor))
-    _absolute_mesh_paths(root, urdf_dir)
+    _absolute_mesh_paths(root, urdf_dir, package_dirs)
     # pybullet misreads names in very long lines: write one element per line.
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")
