@@ -127,7 +127,9 @@ def _holder(command: str) -> str:
 
 
 @contextlib.contextmanager
-def _progress_bar(quiet: bool, label: str, unit: str = "s") -> Iterator[ProgressCallback]:
+def _progress_bar(
+    quiet: bool, label: str, unit: str = "s", decimals: int = 1
+) -> Iterator[ProgressCallback]:
     """A rich progress bar (simulated time, or cases); silent off a terminal or with --quiet."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -135,7 +137,7 @@ def _progress_bar(quiet: bool, label: str, unit: str = "s") -> Iterator[Progress
     columns = (
         TextColumn(label),
         BarColumn(),
-        TextColumn(f"{{task.completed:.1f}}/{{task.total:.1f}} {unit}"),
+        TextColumn(f"{{task.completed:.{decimals}f}}/{{task.total:.{decimals}f}} {unit}"),
     )
     with Progress(
         *columns, TimeRemainingColumn(), console=console, disable=quiet or not console.is_terminal
@@ -272,13 +274,17 @@ def simulate(
 @app.command()
 def sweep(
     spec: Annotated[Path, typer.Argument(help="base gait spec (YAML)")],
-    out: Annotated[Path, typer.Option(help="folder for sweep.csv")],
+    out: Annotated[Path, typer.Option(help="folder for sweep.csv, the figures and cases/")],
     vary: Annotated[
         list[str], typer.Option(help="KEY=V1,V2,... e.g. gait.speed=1,2,3.3 (repeat: a grid)")
     ],
     simulate_cases: Annotated[
         bool, typer.Option("--simulate", help="also simulate every case (needs a robot)")
     ] = False,
+    overrides: Annotated[
+        list[str] | None,
+        typer.Option("--set", help="KEY=VALUE over the base spec, e.g. pattern.hold_steps=16"),
+    ] = None,
     scheduler: Annotated[
         str | None, typer.Option(help="Dask scheduler address (tcp://host:8786) for a cluster")
     ] = None,
@@ -287,27 +293,60 @@ def sweep(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
 ) -> None:
-    """Solve (and --simulate) SPEC over a grid of overrides, serially or on Dask."""
-    from .outputs import (
-        SWEEP_FOLDER,
-        check_output_folder,
-        csv_bytes,
-        output_lock,
-        replace_folder,
+    """Solve (and --simulate) SPEC over a grid of overrides, serially or on Dask; resumable.
+
+    Each finished case is written to OUT/cases/<case-id>/ at once; a rerun of the
+    same command skips the finished cases. OUT gets sweep.csv (one row per case ×
+    joint × quantity), requirements.csv (the envelope over the cases that ran) and
+    the figures.
+    """
+    from .outputs import SWEEP_FOLDER, check_output_folder, output_lock, replace_folder
+    from .sweep import (
+        CASE_FOLDER,
+        CASES_FOLDER,
+        CaseResult,
+        actuator_limits,
+        check_executor,
+        finished_case_ids,
+        plan_sweep,
+        run_sweep,
+        sweep_table,
     )
-    from .sweep import SWEEP_FLOAT_FORMAT, check_executor, plan_sweep, run_sweep, sweep_table
 
     check_output_folder(out, SWEEP_FOLDER)
-    plan = plan_sweep(spec, vary)
+    plan = plan_sweep(spec, vary, overrides or [])
     check_executor(scheduler, workers)
+    cases_dir = out / CASES_FOLDER
     with output_lock(out, _holder("sweep")):
-        with _progress_bar(quiet, f"sweeping {len(plan.cases)} cases", unit="cases") as progress:
-            rows = run_sweep(plan, simulate_cases, scheduler, workers, progress)
-        table = csv_bytes(sweep_table(rows), SWEEP_FLOAT_FORMAT)
-        replace_folder(out, SWEEP_FOLDER, {"sweep.csv": table})
-    failed = [row for row in rows if row.get("error")]
+        done = finished_case_ids(plan, simulate_cases, cases_dir)
+
+        def write_case(result: CaseResult) -> None:
+            replace_folder(cases_dir / result.case_id, CASE_FOLDER, result.files)
+
+        label = f"sweeping {len(plan.cases)} cases"
+        with _progress_bar(quiet, label, unit="cases", decimals=0) as progress:
+            ran = run_sweep(
+                plan,
+                simulate_cases,
+                write_case,
+                scheduler=scheduler,
+                workers=workers,
+                skip=done,
+                progress=progress,
+            )
+        from .report.sweep import sweep_files
+
+        table = sweep_table(plan, cases_dir)
+        files = sweep_files(table, plan.keys, actuator_limits(plan, cases_dir))
+        replace_folder(out, SWEEP_FOLDER, files)
+    per_case = table.drop_duplicates("case")
+    fell = int((per_case["fell"].astype(str).str.lower() == "true").sum())
+    failed = int(per_case["error"].fillna("").astype(str).ne("").sum())
     if not quiet:
-        typer.echo(f"{len(rows)} cases, {len(failed)} with errors; wrote {out / 'sweep.csv'}")
+        typer.echo(
+            f"{len(plan.cases)} cases ({ran} run, {len(plan.cases) - ran} already done), "
+            f"{fell} fell, {failed} with errors; wrote {out / 'sweep.csv'}"
+        )
 
 
 @app.command()

@@ -122,8 +122,20 @@ REPORT_FOLDER = OutputKind(
         "torque_speed.png",
     ),
 )
-#: A sweep (``sweep --out``).
-SWEEP_FOLDER = OutputKind("sweep", markers=("sweep.csv",), owned=("sweep.csv",))
+#: A sweep (``sweep --out``); its ``cases/`` folder of finished cases is kept across reruns.
+SWEEP_FOLDER = OutputKind(
+    "sweep",
+    markers=("sweep.csv",),
+    owned=(
+        "sweep.csv",
+        "requirements.csv",
+        "speed.png",
+        "peak_speed.png",
+        "peak_torque.png",
+        "peak_power.png",
+        "torque_speed.png",
+    ),
+)
 #: Every kind of output folder the tool writes.
 OUTPUT_KINDS = (RUN_FOLDER, PATTERN_FOLDER, REPORT_FOLDER, SWEEP_FOLDER)
 
@@ -282,7 +294,12 @@ def check_output_folder(out: Path, kind: OutputKind, option: str = "--out") -> N
         raise OutputError(f"{option} {out}: exists and is not a folder; give a folder")
     if is_dir:
         for other in OUTPUT_KINDS:
-            found = [m for m in other.markers if other != kind and (out / m).exists()]
+            # A marker this kind writes itself (a sweep's requirements.csv) is no sign of another.
+            found = [
+                m
+                for m in other.markers
+                if other != kind and m not in kind.owned and (out / m).exists()
+            ]
             if found:
                 raise OutputError(
                     f"{option} {out}: holds a {other.name} ({', '.join(found)}), "

@@ -92,22 +92,22 @@ def role_order(roles: Sequence[str]) -> list[str]:
     return first + sorted(unique - set(PAPER_ROLES))
 
 
-def check_inputs(run: RunData, baseline: RunData, *, allow_fallen: bool = False) -> None:
+def check_inputs(run: RunData, baseline: RunData | None, *, allow_fallen: bool = False) -> None:
     """Refuse a run that is not running, a baseline that is not walking, or a fall.
 
     Raises:
-        ReportError: ``run`` is not a run, ``baseline`` is not a walk, or either
-            fell while ``allow_fallen`` is False.
+        ReportError: ``run`` is not a run, ``baseline`` (when given) is not a
+            walk, or either fell while ``allow_fallen`` is False.
     """
     if run.gait != "run":
         raise ReportError(f"{run.name}: gait = {run.gait!r}; the run to size must be gait 'run'")
-    if baseline.gait != "walk":
+    if baseline is not None and baseline.gait != "walk":
         raise ReportError(
             f"{baseline.name}: gait = {baseline.gait!r}; the baseline must be gait 'walk' "
             "(the paper compares running with walking at 0.5 m/s)"
         )
     for data in (run, baseline):
-        if data.fell and not allow_fallen:
+        if data is not None and data.fell and not allow_fallen:
             raise ReportError(
                 f"{data.name}: the robot {data.describe_fall()}; its numbers are "
                 "not a steady-state requirement; pass --allow-fallen (allow_fallen=True) "
@@ -117,9 +117,9 @@ def check_inputs(run: RunData, baseline: RunData, *, allow_fallen: bool = False)
 
 def requirements_table(
     run: RunData,
-    baseline: RunData,
+    baseline: RunData | None,
     window_run: StatsWindow,
-    window_base: StatsWindow,
+    window_base: StatsWindow | None,
     *,
     allow_fallen: bool = False,
 ) -> pd.DataFrame:
@@ -127,9 +127,11 @@ def requirements_table(
 
     Args:
         run: The running run (gait ``run``).
-        baseline: The walking baseline (gait ``walk``); joints are matched by role and side.
+        baseline: The walking baseline (gait ``walk``); joints are matched by role and
+            side. None (a sweep's cases): ``baseline``, ``ratio`` and ``baseline_mode``
+            are left empty.
         window_run: Statistics window of the run.
-        window_base: Statistics window of the baseline.
+        window_base: Statistics window of the baseline (unused without one).
         allow_fallen: Report a run or baseline that fell instead of refusing it.
 
     Returns:
@@ -144,22 +146,28 @@ def requirements_table(
     """
     check_inputs(run, baseline, allow_fallen=allow_fallen)
     ours = _by_role_side(joint_metrics(run, window_run))
-    base = _by_role_side(joint_metrics(baseline, window_base))
-    fallen = run.fell or baseline.fell
+    base = (
+        _by_role_side(joint_metrics(baseline, window_base))
+        if baseline is not None and window_base is not None
+        else {}
+    )
+    fallen = run.fell or (baseline is not None and baseline.fell)
+    # Without a baseline every ratio is NaN; the run's own mass sets the (unused) floor.
+    mass_kg = baseline.robot_mass_kg if baseline is not None else run.robot_mass_kg
     rows: list[dict[str, object]] = []
     for role in role_order([role for role, _ in ours]):
         sides = [side for side in JOINT_SIDES if (role, side) in ours]
         for side in sides:
             member = ours[role, side]
-            rows += _rows(member.joint, role, side, [member], base, fallen, baseline.robot_mass_kg)
+            rows += _rows(member.joint, role, side, [member], base, fallen, mass_kg)
         members = [ours[role, side] for side in sides]
         names = "|".join(item.joint for item in members)
-        rows += _rows(names, role, MAX_SIDE, members, base, fallen, baseline.robot_mass_kg)
+        rows += _rows(names, role, MAX_SIDE, members, base, fallen, mass_kg)
     for row in rows:
         row["mode"] = _mode(run)
-        row["baseline_mode"] = _mode(baseline)
+        row["baseline_mode"] = _mode(baseline) if baseline is not None else ""
     table = pd.DataFrame(rows, columns=list(REQUIREMENT_COLUMNS))
-    table.attrs.update(run_fell=run.fell, baseline_fell=baseline.fell)
+    table.attrs.update(run_fell=run.fell, baseline_fell=baseline is not None and baseline.fell)
     return table
 
 
