@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help venv run figure8 reference check-reference test lint format bench clean
+.PHONY: help venv run figure8 sweep reference check-reference test lint format bench clean
 
 # The reproduction: Table 1 running and the 0.5 m/s walking baseline on the HRP1-class robot.
 RUN_SPEC := configs/hrp1_run.yaml
@@ -13,6 +13,9 @@ WALK_SPEC := configs/hrp1_walk.yaml
 HOP_SPEC := configs/hrp1_hop.yaml
 REPORT := reports/hrp1
 RUNS := runs
+# The speed sweep: 1.0–3.5 m/s with and without the drives' torque limits, 16 held steps.
+SWEEP_VARY := --vary gait.speed=1.0,1.5,2.0,2.5,3.0,3.5 --vary sim.torque_limits=false,true
+SWEEP_SET := --set pattern.hold_steps=16 --set sim.snapshots=0 --set sim.gif_frames=0
 
 help:  ## List the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-16s %s\n", $$1, $$2}'
@@ -37,6 +40,12 @@ figure8: $(STAMP)  ## Figure 8 analog: paper-mode hopping with and without the l
 	$(BIN)/runpattern simulate $(HOP_SPEC) --set sim.landing_modification=false \
 		--out $(RUNS)/hrp1_hop_no_landing --quiet
 	$(BIN)/runpattern figure8 $(RUNS)/hrp1_hop $(RUNS)/hrp1_hop_no_landing --out $(REPORT)/figure8.png
+
+sweep: $(STAMP)  ## Speed sweep of HRP1 (1.0–3.5 m/s, torque limits off/on) into reports/hrp1/sweep/
+	$(BIN)/runpattern sweep $(RUN_SPEC) --simulate $(SWEEP_VARY) $(SWEEP_SET) \
+		--workers 2 --out $(RUNS)/hrp1_sweep
+	mkdir -p $(REPORT)/sweep
+	cp $(RUNS)/hrp1_sweep/*.csv $(RUNS)/hrp1_sweep/*.png $(REPORT)/sweep/
 
 reference: run  ## Regenerate the committed reference report (say why in the commit)
 	@echo "reference regenerated in $(REPORT)/: review git diff, commit with the reason"
@@ -63,6 +72,7 @@ bench: $(STAMP)  ## Benchmarks (ratios measured in one run)
 	$(BIN)/python benchmarks/bench_pattern.py
 	$(BIN)/python benchmarks/bench_ik.py
 	$(BIN)/python benchmarks/bench_sim.py
+	$(BIN)/python benchmarks/bench_sweep.py
 
 clean:  ## Remove the virtual environment and caches
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis

@@ -149,6 +149,13 @@ CASE_COLUMNS = (
     "steps_after_target",
     "error",
 )
+#: The numeric ones among them (the float format applies).
+_NUMERIC_CASE_COLUMNS = (
+    "commanded_speed_m_s",
+    "achieved_speed_m_s",
+    "fall_time_s",
+    "steps_after_target",
+)
 #: Per-row columns of sweep.csv: one requirement (or solved parameter) of the case.
 ROW_COLUMNS = ("joint", "role", "side", "quantity", "unit", "value", "from_fallen_run", "mode")
 
@@ -622,6 +629,8 @@ def sweep_table(plan: SweepPlan, cases_dir: Path) -> pd.DataFrame:
         frames.append(_case_rows(plan, case, record, folder))
     columns = ["case", *plan.keys, *CASE_COLUMNS, *ROW_COLUMNS]
     table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=columns)
+    for column in _NUMERIC_CASE_COLUMNS:  # None where undefined: NaN, written empty
+        table[column] = pd.to_numeric(table[column], errors="coerce").astype(float)
     return table[columns]
 
 

@@ -95,7 +95,8 @@ def envelope_table(table: pd.DataFrame) -> pd.DataFrame:
     for (joint, side, quantity), group in ran.groupby(
         ["joint", "side", "quantity"], sort=False, dropna=False
     ):
-        best = group.loc[group["value"].astype(float).idxmax()]
+        values = group["value"].astype(float).to_numpy()
+        best = group.iloc[int(np.argmax(values))]
         rows.append(
             {
                 "joint": joint,
@@ -303,7 +304,7 @@ def envelope_figure(
             for case, point in peaks.iterrows():
                 axes.annotate(
                     _short(str(case), keys),
-                    point[[PEAK_SPEED, PEAK_TORQUE]],
+                    (float(point[PEAK_SPEED]), float(point[PEAK_TORQUE])),
                     fontsize="xx-small",
                     xytext=(3, 3),
                     textcoords="offset points",
