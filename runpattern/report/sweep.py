@@ -12,7 +12,7 @@ From the tidy ``sweep.csv`` table (:func:`runpattern.sweep.sweep_table`):
   (the larger side) against the first varied key; one line per combination of
   the other keys (``sim.torque_limits=true`` against ``false``); when the x
   key is ``gait.speed`` each point also appears, hollow, at the achieved
-  speed; a fallen case is a red cross (at its value, or on the axis when it
+  speed (not for a fallen one); a fallen case is a red cross (at its value, or on the axis when it
   has none); the drive's limit from ``actuators.yaml`` is a dashed line (power:
   torque limit × velocity limit, the corner of the drive's box).
 - :func:`speed_figure` — achieved against commanded speed, falls marked.
@@ -220,9 +220,10 @@ def peak_figure(
             lines = axes.plot(x, y, "o-", label=label or "commanded")
             if x_key == SPEED_KEY:
                 achieved = pd.to_numeric(cases["achieved_speed_m_s"], errors="coerce")
+                ran = cases["fell"].astype(str).str.lower() != "true"  # a fall has no pace
                 axes.plot(
-                    achieved,
-                    y,
+                    achieved[ran],
+                    y[ran],
                     "o",
                     mfc="none",
                     color=lines[0].get_color(),
