@@ -219,7 +219,7 @@ def test_an_unreachable_case_is_a_row_with_its_reason_and_the_sweep_goes_on(
     assert result.exit_code == 0, result.output
     table = pd.read_csv(out / "sweep.csv")
     assert list(table["case"]) == ["gait.leg_length=0.9", "gait.leg_length=0.95"]
-    assert table["error"].str.contains("cannot reach its target").all()
+    assert table["error"].str.contains("leg cannot reach").all()
     assert table["value"].isna().all()
     record = json.loads((out / CASES_FOLDER / "gait.leg_length=0.9" / CASE_FILE).read_text())
     assert "out of reach" in record["error"]
