@@ -222,7 +222,7 @@ def test_an_unreachable_case_is_a_row_with_its_reason_and_the_sweep_goes_on(
     assert table["error"].str.contains("leg cannot reach").all()
     assert table["value"].isna().all()
     record = json.loads((out / CASES_FOLDER / "gait.leg_length=0.9" / CASE_FILE).read_text())
-    assert "out of reach" in record["error"]
+    assert "leg cannot reach" in record["error"]
     assert not (out / "requirements.csv").exists()  # nothing ran: no envelope
 
 
