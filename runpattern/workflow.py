@@ -340,9 +340,10 @@ def run_plan(plan: SimulationPlan, progress: ProgressCallback | None = None) -> 
             )
         )
         duration = duration_s(plan)
+        controller = build_plan_controller(plan)
         result = simulate(
             backend,
-            build_plan_controller(plan),
+            controller,
             plan.references,
             duration_s=duration,
             fall_detector=FallDetector(max_tilt_rad=run.fall_tilt_rad),
@@ -352,6 +353,9 @@ def run_plan(plan: SimulationPlan, progress: ProgressCallback | None = None) -> 
         )
     finally:
         backend.close()
+    # What the controller measured about itself over the running at speed (eq. 24's k_arm).
+    diagnostics = controller.diagnostics(target_reached_time_s(plan.solution.pattern))
+    result = dataclasses.replace(result, controller_diagnostics=diagnostics)
     return _with_leg_lengths(plan, result)
 
 
@@ -422,6 +426,7 @@ def summary_document(plan: SimulationPlan, result: SimulationResult) -> dict[str
         "landing_modification": controller.landing_modification,
         "torque_limits": run.torque_limits,
         "arm_swing_gain": plan.spec.gait.arm_swing_gain,
+        **result.controller_diagnostics,
         "joint_roles": joint_roles(plan.roles, plan.references.joint_names),
         **_walk_fields(plan, result),
     }

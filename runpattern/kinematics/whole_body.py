@@ -62,11 +62,15 @@ from .leg_ik import LegIK, ReachShortfall, make_leg_ik
 
 __all__ = [
     "COM_TOLERANCE_M",
+    "HELD_JOINT_LIMIT_MARGIN_RAD",
     "JointTrajectory",
     "WholeBodyKinematics",
     "check_joint_limits",
     "solve_whole_body",
 ]
+
+HELD_JOINT_LIMIT_MARGIN_RAD = 0.1
+"""Least distance in [rad] of a held joint's reference (arms, trunk) from its limits."""
 
 FloatArray = NDArray[np.float64]
 IndexArray = NDArray[np.intp]
@@ -577,11 +581,20 @@ def check_joint_limits(trajectory: JointTrajectory, robot: RobotModel) -> None:
 
 
 def _nominal_angles(robot: RobotModel) -> FloatArray:
-    """Neutral angles (0, moved into limits) with the arms' ``nominal_rad`` applied."""
+    """Held angles: neutral (0) with the arms' ``nominal_rad``, kept off the joint stops.
+
+    A held joint sits :data:`HELD_JOINT_LIMIT_MARGIN_RAD` inside its limits where
+    its range allows (a straight HRP1 elbow at 0 rad rests on its stop otherwise,
+    and the stop, not the drive, would carry its load).
+    """
     angles = robot.neutral_joint_angles_rad()
     for arm in robot.description.arms or ():
         for name, value in arm.nominal_rad.items():
             angles[robot.joint_index(name)] = value
+    lower = robot.lower_limits_rad + HELD_JOINT_LIMIT_MARGIN_RAD
+    upper = robot.upper_limits_rad - HELD_JOINT_LIMIT_MARGIN_RAD
+    room = lower <= upper
+    angles[room] = np.clip(angles[room], lower[room], upper[room])
     return angles
 
 

@@ -297,8 +297,23 @@ def _header(
         ("statistics window", window_run.describe(), window_base.describe()),
         ("step size dt [ms]", _dt_ms(run), _dt_ms(baseline)),
         ("fell", _fell(run), _fell(baseline)),
+        ("heading: stride-mean drift / peak [deg]", _heading(run), _heading(baseline)),
+        ("eq. 24 k_arm: commanded / realised", _k_arm(run), _k_arm(baseline)),
     ]
     return _markdown_table(["", "run", "walking baseline"], rows)
+
+
+def _heading(data: RunData) -> str:
+    """Stride-mean heading drift and peak |yaw − yaw₀| in [deg] (dashes where not logged)."""
+    drift, peak = (data.summary.get(key) for key in ("heading_drift_deg", "heading_peak_deg"))
+    return f"{_decimals(drift)} / {_decimals(peak)}"
+
+
+def _k_arm(data: RunData) -> str:
+    """Eq. 24's gain as the spec commands it and as the arms realised it (from the run)."""
+    commanded = data.summary.get("arm_swing_gain_commanded", data.summary.get("arm_swing_gain"))
+    realised = data.summary.get("arm_swing_gain_realised")
+    return f"{_decimals(commanded)} / {_decimals(realised)}"
 
 
 def _pair(run: RunData, baseline: RunData, key: str) -> tuple[str, str]:

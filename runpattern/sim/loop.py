@@ -19,7 +19,7 @@ No user-interface code lives here: the CLI passes a ``progress`` callback.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -131,6 +131,9 @@ class SimulationResult:
         summary: The ``summary.json`` numbers.
         snapshots: Rendered frames.
         timing: The loop's wall-clock cost (``timing.json``).
+        controller_diagnostics: What the controller measured about itself
+            (:meth:`~runpattern.sim.controllers.base.Controller.diagnostics`), e.g.
+            eq. 24's k_arm as commanded and as realised; empty by default.
     """
 
     log: pd.DataFrame
@@ -138,6 +141,7 @@ class SimulationResult:
     summary: RunSummary
     snapshots: tuple[Snapshot, ...]
     timing: RunTiming
+    controller_diagnostics: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def fall(self) -> Fall | None:

@@ -8,6 +8,7 @@ import pytest
 
 from runpattern.errors import KinematicsError
 from runpattern.kinematics.whole_body import (
+    HELD_JOINT_LIMIT_MARGIN_RAD,
     WholeBodyKinematics,
     check_joint_limits,
     solve_whole_body,
@@ -112,3 +113,25 @@ def test_robot_without_arms_solves(tmp_path, make_pattern):
     pattern = make_pattern(n_samples=20)
     trajectory = solve_whole_body(pattern, robot)
     _check_tracks_pattern(robot, pattern, trajectory)
+
+
+def test_held_joints_stay_off_their_stops(hrp1: RobotModel, make_pattern):
+    # Arm joints other than the one that swings the arm (eq. 24) are held: HRP1's
+    # straight elbow (0 rad) is its upper limit, so its reference sits the margin inside.
+    pattern = make_pattern(foot_spacing_m=hrp1.description.stance.foot_spacing_m)
+    trajectory = solve_whole_body(pattern, hrp1)
+    held = [
+        hrp1.joint_index(name)
+        for arm in hrp1.description.arms or ()
+        for name in arm.joint_names
+        if name != arm.swing_joint_names[0]
+    ]
+    q = trajectory.q_ref_rad[:, held]
+    lower, upper = hrp1.lower_limits_rad[held], hrp1.upper_limits_rad[held]
+    tolerance_rad = 1e-12
+    assert np.all(q >= lower + HELD_JOINT_LIMIT_MARGIN_RAD - tolerance_rad)
+    assert np.all(q <= upper - HELD_JOINT_LIMIT_MARGIN_RAD + tolerance_rad)
+    elbow = trajectory.joint_names.index("l_elbow")
+    assert trajectory.q_ref_rad[0, elbow] == pytest.approx(
+        hrp1.upper_limits_rad[hrp1.joint_index("l_elbow")] - HELD_JOINT_LIMIT_MARGIN_RAD
+    )

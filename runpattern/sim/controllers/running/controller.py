@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from runpattern.errors import SimulationError
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
+from runpattern.kinematics.whole_body import HELD_JOINT_LIMIT_MARGIN_RAD
 from runpattern.pattern.running import RunningSolution
 from runpattern.pattern.trajectory import Pattern
 from runpattern.robot.model import RobotModel
@@ -64,8 +65,9 @@ GRID_TOLERANCE_S = 1e-12
 JOINT_LIMIT_MARGIN_RAD = 0.02
 """Least distance in [rad] of every joint target (swing legs, arms, posture) from its limits."""
 
-POSTURE_LIMIT_MARGIN_RAD = 0.08
-"""Further distance in [rad] of a held (posture) target from its limits."""
+POSTURE_LIMIT_MARGIN_RAD = HELD_JOINT_LIMIT_MARGIN_RAD - JOINT_LIMIT_MARGIN_RAD
+"""Further distance in [rad] of a held (posture) target from its limits: held joints sit
+where the references hold them (``kinematics.whole_body.HELD_JOINT_LIMIT_MARGIN_RAD``)."""
 
 
 class StabilisedController(Controller):
