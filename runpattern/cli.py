@@ -229,11 +229,26 @@ def simulate(
         typer.Option("--set", help="KEY=VALUE over the spec, e.g. sim.landing_modification=false"),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+    log_format: Annotated[
+        str, typer.Option("--log-format", help="log file: parquet (log.parquet) or csv (log.csv)")
+    ] = "parquet",
 ) -> None:
-    """Simulate SPEC's pattern on its robot in pybullet; write log.csv, summary.json, frames."""
-    from .outputs import RUN_FOLDER, check_output_folder, output_lock, replace_folder, run_files
+    """Simulate SPEC's pattern on its robot in pybullet; write the log, summary.json, frames."""
+    from .outputs import (
+        RUN_FOLDER,
+        LogFormat,
+        check_output_folder,
+        output_lock,
+        replace_folder,
+        run_files,
+    )
     from .spec import load_spec, resolve_robot_path
 
+    formats = [f.value for f in LogFormat]
+    if log_format not in formats:
+        from .errors import OutputError
+
+        raise OutputError(f"--log-format {log_format!r}: valid choices: {', '.join(formats)}")
     check_output_folder(out, RUN_FOLDER)
     gait_spec = load_spec(spec, overrides or [])
     robot_path = resolve_robot_path(gait_spec, spec)
@@ -252,7 +267,8 @@ def simulate(
             result = run_plan(plan, progress)
         summary = summary_document(plan, result)
         frame_times_s, gif_times_s = snapshot_times_s(plan.run_settings, duration_s(plan))
-        replace_folder(out, RUN_FOLDER, run_files(result, summary, frame_times_s, gif_times_s))
+        files = run_files(result, summary, frame_times_s, gif_times_s, LogFormat(log_format))
+        replace_folder(out, RUN_FOLDER, files)
     if result.fall is not None:
         fall = result.fall
         typer.echo(

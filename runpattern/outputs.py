@@ -26,6 +26,7 @@ killed writer are removed (or its old folder restored) by the next writer.
 from __future__ import annotations
 
 import contextlib
+import enum
 import errno
 import fcntl
 import io
@@ -57,12 +58,15 @@ __all__ = [
     "SNAPSHOT_TIME_DECIMALS",
     "SWEEP_FOLDER",
     "TIMING_FILE",
+    "LogFormat",
     "OutputKind",
     "check_output_file",
     "check_output_folder",
     "csv_bytes",
     "json_bytes",
+    "log_file",
     "output_lock",
+    "parquet_bytes",
     "pattern_files",
     "png_bytes",
     "replace_folder",
@@ -78,6 +82,28 @@ FIGURE_DPI = 110
 
 #: File of a run directory holding the wall-clock numbers (wall time, steps per second).
 TIMING_FILE = "timing.json"
+
+#: Compression of a Parquet log: zstd at a fixed level (the bytes depend on both).
+PARQUET_COMPRESSION = "zstd"
+PARQUET_COMPRESSION_LEVEL = 3
+
+#: Rows per Parquet row group, fixed so that the file's layout depends on the rows only
+#: (2¹⁶ rows: one group for a 65 s log at 1 kHz).
+PARQUET_ROW_GROUP_ROWS = 65_536
+
+
+class LogFormat(enum.Enum):
+    """File format of a run's log; the value is the file's suffix and the option's value."""
+
+    PARQUET = "parquet"
+    """``log.parquet``: columnar, compressed, full float64 precision (the default)."""
+    CSV = "csv"
+    """``log.csv``: text, 9 significant digits (``runpattern.sim.recorder.LOG_FLOAT_FORMAT``)."""
+
+    @property
+    def file_name(self) -> str:
+        """The log's file name in a run directory."""
+        return f"log.{self.value}"
 
 
 @dataclass(frozen=True)
@@ -96,11 +122,18 @@ class OutputKind:
     owned: tuple[str, ...]
 
 
-#: A run directory (``simulate --out``).
+#: A run directory (``simulate --out``); a rewrite replaces the log in either format.
 RUN_FOLDER = OutputKind(
     "run",
-    markers=("log.csv", "summary.json"),
-    owned=("log.csv", "summary.json", TIMING_FILE, "run.gif", "frames"),
+    markers=(LogFormat.PARQUET.file_name, LogFormat.CSV.file_name, "summary.json"),
+    owned=(
+        LogFormat.PARQUET.file_name,
+        LogFormat.CSV.file_name,
+        "summary.json",
+        TIMING_FILE,
+        "run.gif",
+        "frames",
+    ),
 )
 #: A solved pattern (``solve --out``).
 PATTERN_FOLDER = OutputKind(
@@ -131,6 +164,43 @@ OUTPUT_KINDS = (RUN_FOLDER, PATTERN_FOLDER, REPORT_FOLDER, SWEEP_FOLDER)
 def csv_bytes(frame: pd.DataFrame, float_format: str) -> bytes:
     """A DataFrame as deterministic CSV bytes (fixed float format, LF line ends)."""
     return frame.to_csv(index=False, float_format=float_format, lineterminator="\n").encode()
+
+
+def parquet_bytes(frame: pd.DataFrame) -> bytes:
+    """A DataFrame as deterministic Parquet bytes: the same table gives the same bytes.
+
+    The pandas schema metadata (which names the pandas version) is dropped; the
+    compression, its level and the row-group size are fixed
+    (:data:`PARQUET_COMPRESSION`, :data:`PARQUET_ROW_GROUP_ROWS`); Parquet itself
+    stores no timestamp. The file's ``created_by`` names the pyarrow version, so
+    the bytes are the same for the same pyarrow. Columns keep their dtypes (float64
+    at full precision, bool, string).
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.Table.from_pandas(frame, preserve_index=False).replace_schema_metadata(None)
+    buffer = pa.BufferOutputStream()
+    pq.write_table(
+        table,
+        buffer,
+        row_group_size=PARQUET_ROW_GROUP_ROWS,
+        compression=PARQUET_COMPRESSION,
+        compression_level=PARQUET_COMPRESSION_LEVEL,
+        use_dictionary=True,
+        write_statistics=True,
+        store_schema=False,
+    )
+    return bytes(buffer.getvalue())
+
+
+def log_file(frame: pd.DataFrame, log_format: LogFormat) -> tuple[str, bytes]:
+    """A run's log table as its file name and bytes in the chosen format."""
+    if log_format is LogFormat.PARQUET:
+        return log_format.file_name, parquet_bytes(frame)
+    from .sim.recorder import LOG_FLOAT_FORMAT
+
+    return log_format.file_name, csv_bytes(frame, LOG_FLOAT_FORMAT)
 
 
 def json_bytes(document: object) -> bytes:
@@ -181,31 +251,33 @@ def run_files(
     summary: Mapping[str, object],
     frame_times_s: Collection[float],
     gif_times_s: Collection[float],
+    log_format: LogFormat = LogFormat.PARQUET,
 ) -> dict[str, bytes]:
-    """The files of a run directory: log.csv, summary.json, timing.json, frames/*.png, run.gif.
+    """The files of a run directory: the log, summary.json, timing.json, frames/*.png, run.gif.
 
     ``summary.json`` describes the result only, so identical runs give identical
     bytes; the wall-clock numbers go into ``timing.json``. The summary gains
-    ``log_rows``, the row count of ``log.csv``.
+    ``log_rows``, the row count of the log.
 
     Args:
         result: The simulation's result, its snapshots included.
         summary: The summary.json document.
         frame_times_s: Times in [s] of the snapshots saved as PNG frames (Fig. 11).
         gif_times_s: Times in [s] of the snapshots of the animated GIF.
+        log_format: ``log.parquet`` (default) or ``log.csv``.
     """
     import numpy as np
 
     from .analysis.run_data import LOG_ROWS_KEY
-    from .sim.recorder import LOG_FLOAT_FORMAT
     from .sim.snapshots import animated_gif
     from .sim.snapshots import png_bytes as snapshot_png_bytes
     from .workflow import GIF_FRAME_MS
 
     described = dict(summary)
     described[LOG_ROWS_KEY] = len(result.log)  # a reader can tell a cut log from a short run
+    log_name, log_bytes = log_file(result.log, log_format)
     files = {
-        "log.csv": csv_bytes(result.log, LOG_FLOAT_FORMAT),
+        log_name: log_bytes,
         "summary.json": json_bytes(described),
         # Wall-clock numbers differ run to run: beside the summary, not in it.
         TIMING_FILE: json_bytes(result.timing.to_dict()),

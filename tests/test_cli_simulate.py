@@ -3,11 +3,11 @@
 import json
 from pathlib import Path
 
-import pandas as pd
 import pytest
 import yaml
 from typer.testing import CliRunner
 
+from runpattern.analysis import read_log
 from runpattern.cli import app
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -61,7 +61,7 @@ def test_run_directory_contract(tmp_path: Path) -> None:
     assert timing["sim_steps"] == 400
     assert summary["fell"] is False and summary["mode"] == "paper_pd"
     assert abs(summary["robot_mass_kg"] - 117.0) < 0.5
-    log = pd.read_csv(out / "log.csv")
+    log = read_log(out)
     assert len(log) == 400  # 0.4 s at 1 kHz
     assert summary["log_rows"] == len(log)
     for column in (
@@ -90,7 +90,7 @@ def test_a_fall_exits_1_and_keeps_the_log(tmp_path: Path) -> None:
     assert "fell at t =" in result.stderr and str(out) in result.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["fell"] is True and summary["fall_time_s"] < 2.0
-    log = pd.read_csv(out / "log.csv")
+    log = read_log(out)
     assert log["t"].iloc[-1] <= summary["fall_time_s"] + 1e-9
 
 
@@ -109,7 +109,7 @@ def test_same_spec_same_log_and_summary_bytes(tmp_path: Path) -> None:
     for name in ("a", "b"):
         result = runner.invoke(app, ["simulate", str(spec), "--out", str(tmp_path / name), "-q"])
         assert result.exit_code == 0, result.output
-    for file in ("log.csv", "summary.json"):
+    for file in ("log.parquet", "summary.json"):
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
 
 
@@ -119,7 +119,7 @@ def test_set_overrides_the_spec(tmp_path: Path) -> None:
     args = ["simulate", str(spec), "--set", "sim.duration=0.1", "--set", "sim.friction=0.7"]
     result = runner.invoke(app, [*args, "--out", str(out), "-q"])
     assert result.exit_code == 0, result.output
-    assert len(pd.read_csv(out / "log.csv")) == 100
+    assert len(read_log(out)) == 100
     assert json.loads((out / "summary.json").read_text())["friction"] == 0.7
     bad = runner.invoke(app, ["simulate", str(spec), "--set", "sim.frction=1", "--out", str(out)])
     assert bad.exit_code == 2 and "sim.frction" in bad.stderr
@@ -131,7 +131,7 @@ def test_torque_limits_clip_the_applied_torque(tmp_path: Path) -> None:
     out = tmp_path / "limited"
     result = runner.invoke(app, ["simulate", str(spec), "--out", str(out), "-q"])
     assert result.exit_code in (0, 1), result.output  # it may fall: the limits bite
-    log = pd.read_csv(out / "log.csv")
+    log = read_log(out)
     actuators = yaml.safe_load((ROOT / "robots" / "hrp1" / "actuators.yaml").read_text())
     for joint, drive in actuators.items():
         assert log[f"tau_{joint}"].abs().max() <= drive["torque_limit_Nm"] + 1e-9  # [N·m]

@@ -1,17 +1,21 @@
 """Reading a run directory from disk: its log, its summary, the actuator limits it names.
 
-A run directory written by ``runpattern simulate`` holds ``log.csv`` and
-``summary.json``; this module reads them into :class:`~.run_data.RunData` (which
-validates them) and finds the velocity and torque limits of the robot's
-actuators for the report's torque-speed figure.
+A run directory written by ``runpattern simulate`` holds its log, ``log.parquet``
+(the default) or ``log.csv`` (``--log-format csv``), and ``summary.json``; this
+module reads them into :class:`~.run_data.RunData` (which validates them) and
+finds the velocity and torque limits of the robot's actuators for the report's
+torque-speed figure. Both log formats are read the same way, into the same
+table (Parquet keeps float64 at full precision, CSV holds 9 significant digits).
 
 Every read is checked before anything is computed from it, each failure a
 one-line :class:`~runpattern.errors.ReportError` naming the file, and where it
 applies the column or key and the value: a file missing, unreadable, larger
-than :data:`MAX_RUN_FILE_BYTES`, not UTF-8, empty, cut mid-row (the tool ends
-every line, so a last line without its newline is a cut), not a table,
-``summary.json`` not a JSON object; the contents are then checked by
-:meth:`RunData.from_frames` (types, NaN, a log shorter than the summary says).
+than :data:`MAX_RUN_FILE_BYTES`, both logs at once (which one is the run's?);
+a CSV log not UTF-8, empty, cut mid-row (the tool ends every line, so a last
+line without its newline is a cut), not a table; a Parquet log that pyarrow
+cannot read (cut, corrupted, not Parquet); ``summary.json`` not a JSON object;
+the contents are then checked by :meth:`RunData.from_frames` (types, NaN, a log
+shorter than the summary says).
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from .run_data import RunData
 
 __all__ = [
     "LOG_FILE",
+    "LOG_FILES",
     "MAX_RUN_FILE_BYTES",
     "SUMMARY_FILE",
     "actuator_limits",
@@ -36,16 +41,20 @@ __all__ = [
     "read_summary",
 ]
 
-#: The log table of a run directory.
+#: The log table of a run directory in CSV (``simulate --log-format csv``).
 LOG_FILE = "log.csv"
+#: The log table in Parquet (``simulate``'s default).
+PARQUET_LOG_FILE = "log.parquet"
+#: The log's file names a run directory may hold (exactly one of them).
+LOG_FILES = (PARQUET_LOG_FILE, LOG_FILE)
 #: The summary document of a run directory.
 SUMMARY_FILE = "summary.json"
-#: Largest log or summary read, in [bytes] (a 15.6 s HRP1 run logs 31 MB at 1 kHz).
+#: Largest log or summary read, in [bytes] (a 15.6 s HRP1 run logs 31 MB of CSV at 1 kHz).
 MAX_RUN_FILE_BYTES = 8 * 2**30
 
 
-def _read_text(path: Path, what: str) -> str:
-    """A run file's text, refused when missing, too big or not UTF-8.
+def _read_bytes(path: Path, what: str) -> bytes:
+    """A run file's bytes, refused when missing, unreadable or too big.
 
     Raises:
         ReportError: Naming the file and what is wrong with it.
@@ -56,9 +65,18 @@ def _read_text(path: Path, what: str) -> str:
         size = path.stat().st_size
         if size > MAX_RUN_FILE_BYTES:
             raise ReportError(f"{what}: {path} is {size} bytes, over {MAX_RUN_FILE_BYTES}")
-        raw = path.read_bytes()
+        return path.read_bytes()
     except OSError as error:
         raise ReportError(f"{what}: cannot read {path} ({error.strerror or error})") from None
+
+
+def _read_text(path: Path, what: str) -> str:
+    """A run file's text, refused when missing, too big or not UTF-8.
+
+    Raises:
+        ReportError: Naming the file and what is wrong with it.
+    """
+    raw = _read_bytes(path, what)
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as error:
@@ -68,8 +86,56 @@ def _read_text(path: Path, what: str) -> str:
         ) from None
 
 
+def _read_parquet(path: Path, what: str) -> pd.DataFrame:
+    """A Parquet log table, refused when pyarrow cannot read it (cut, corrupted, not Parquet).
+
+    Raises:
+        ReportError: Naming the file and what is wrong.
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    raw = _read_bytes(path, what)
+    if not raw:
+        raise ReportError(f"{what}: {path} is empty")
+    try:
+        table = pq.read_table(pa.BufferReader(raw))
+    except (pa.ArrowException, OSError, ValueError) as error:
+        detail = " ".join(str(error).split())[:200]
+        raise ReportError(
+            f"{what}: {path} is not a readable Parquet table ({detail}; was the run interrupted?)"
+        ) from None
+    return table.to_pandas()
+
+
+def _log_path(run_dir: Path, what: str) -> Path:
+    """The run directory's one log file (Parquet or CSV).
+
+    Raises:
+        ReportError: There is none, or there are both.
+    """
+    found = [run_dir / name for name in LOG_FILES if (run_dir / name).is_file()]
+    if not found:
+        raise ReportError(
+            f"{what}: {run_dir / PARQUET_LOG_FILE} or {LOG_FILE} not found "
+            f"(is {run_dir} a run directory?)"
+        )
+    if len(found) > 1:
+        raise ReportError(
+            f"{what}: {run_dir} holds both {' and '.join(LOG_FILES)}; keep the run's own log"
+        )
+    return found[0]
+
+
+def _read_log_file(path: Path, what: str) -> pd.DataFrame:
+    """A log table in the format its file name says."""
+    if path.name == PARQUET_LOG_FILE:
+        return _read_parquet(path, what)
+    return _read_table(path, what)
+
+
 def _read_table(path: Path, what: str) -> pd.DataFrame:
-    """A log table, refused when empty, cut mid-row or not a table.
+    """A CSV log table, refused when empty, cut mid-row or not a table.
 
     Raises:
         ReportError: Naming the file, the line and what is wrong.
@@ -122,7 +188,7 @@ def read_summary(path: Path, what: str) -> dict[str, Any]:
 
 
 def read_run(run_dir: Path, name: str) -> RunData:
-    """Read a run directory (log.csv + summary.json) into validated run data.
+    """Read a run directory (log.parquet or log.csv, and summary.json) into validated run data.
 
     Args:
         run_dir: The run directory.
@@ -132,26 +198,24 @@ def read_run(run_dir: Path, name: str) -> RunData:
         ReportError: A file is missing, the summary is not valid JSON, or the
             contents fail :meth:`RunData.from_frames`'s checks.
     """
-    log_path, summary_path = run_dir / LOG_FILE, run_dir / SUMMARY_FILE
+    summary_path = run_dir / SUMMARY_FILE
     if not run_dir.is_dir():
         raise ReportError(f"{name}: {run_dir} is not a folder (give a run directory)")
-    for path in (log_path, summary_path):
-        if not path.is_file():
-            raise ReportError(f"{name}: {path} not found (is {run_dir} a run directory?)")
+    log_path = _log_path(run_dir, name)
+    if not summary_path.is_file():
+        raise ReportError(f"{name}: {summary_path} not found (is {run_dir} a run directory?)")
     summary = read_summary(summary_path, name)
-    return RunData.from_frames(_read_table(log_path, name), summary, name=name)
+    return RunData.from_frames(_read_log_file(log_path, name), summary, name=name)
 
 
 def read_log(run_dir: Path) -> pd.DataFrame:
-    """The log table of a run directory, unvalidated (Figure 8 needs only a few columns).
+    """The log table of a run directory (either format), unvalidated (Figure 8 needs a few columns).
 
     Raises:
-        ReportError: The directory has no log, or it is empty, cut or not a table.
+        ReportError: The directory has no log or both, or it is empty, cut or not a table.
     """
-    path = run_dir / LOG_FILE
-    if not path.is_file():
-        raise ReportError(f"{path} not found (is {run_dir} a run directory?)")
-    log = _read_table(path, str(run_dir))
+    path = _log_path(run_dir, str(run_dir))
+    log = _read_log_file(path, str(run_dir))
     if "t" not in log.columns or not pd.api.types.is_numeric_dtype(log["t"]):
         raise ReportError(f"{path}: column t is missing or not numeric")
     return log
