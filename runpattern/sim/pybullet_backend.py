@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import importlib
 import os
 import sys
@@ -165,6 +166,18 @@ class PybulletBackend(Backend):
         self._inertial_to_link: tuple[Sequence[float], Sequence[float]] = ((0, 0, 0), (0, 0, 0, 1))
         self._base_inertial_at_origin = True
         self._plane = self._make_world()
+        # The calls of every control step, bound to this client once (no per-call lookup).
+        bound = {"physicsClientId": self._client}
+        p = self._p
+        self._step_simulation = functools.partial(p.stepSimulation, **bound)
+        self._get_joint_states = functools.partial(p.getJointStates, **bound)
+        self._set_joint_motor_control_array = functools.partial(
+            p.setJointMotorControlArray, **bound
+        )
+        self._get_base_pose = functools.partial(p.getBasePositionAndOrientation, **bound)
+        self._get_base_velocity = functools.partial(p.getBaseVelocity, **bound)
+        self._euler_from_quaternion = functools.partial(p.getEulerFromQuaternion, **bound)
+        self._get_contact_points = functools.partial(p.getContactPoints, **bound)
 
     # -- world -------------------------------------------------------------------------
 
@@ -555,33 +568,29 @@ class PybulletBackend(Backend):
 
     def step(self) -> None:
         """Advance the world by one step."""
-        self._call("stepSimulation")
+        self._step_simulation()
         self._contact_cache = None
         self._points_cache = None
 
     def joint_states(self) -> tuple[FloatArray, FloatArray]:
         """Positions [rad] and velocities [rad/s] of the actuated joints in one call."""
-        states = self._call("getJointStates", self._robot, self._joint_indices)
-        q = np.fromiter((s[0] for s in states), dtype=float, count=len(states))
-        dq = np.fromiter((s[1] for s in states), dtype=float, count=len(states))
+        states = self._get_joint_states(self._robot, self._joint_indices)
+        q = np.array([s[0] for s in states], dtype=float)
+        dq = np.array([s[1] for s in states], dtype=float)
         return q, dq
 
     def apply_torques(self, torque_Nm: FloatArray) -> None:
         """Set the actuated joints' torques [N·m] for the next step in one call."""
         tau = np.asarray(torque_Nm, dtype=float)
         self._check_joint_array(tau, "torque_Nm")
-        self._call(
-            "setJointMotorControlArray",
-            self._robot,
-            self._joint_indices,
-            self._p.TORQUE_CONTROL,
-            forces=tau.tolist(),
+        self._set_joint_motor_control_array(
+            self._robot, self._joint_indices, self._p.TORQUE_CONTROL, forces=tau.tolist()
         )
 
     def base_state(self) -> BaseState:
         """Pose and twist of the base link frame (converted from pybullet's inertial frame)."""
-        com, orn_com = self._call("getBasePositionAndOrientation", self._robot)
-        v_com, omega = self._call("getBaseVelocity", self._robot)
+        com, orn_com = self._get_base_pose(self._robot)
+        v_com, omega = self._get_base_velocity(self._robot)
         omega_arr = np.array(omega, dtype=float)
         velocity = np.array(v_com, dtype=float)
         if self._base_inertial_at_origin:
@@ -593,7 +602,7 @@ class PybulletBackend(Backend):
         return BaseState(
             position_in_world=np.array(position, dtype=float),
             orientation_xyzw=np.array(orientation, dtype=float),
-            rpy_rad=np.array(self._call("getEulerFromQuaternion", orientation), dtype=float),
+            rpy_rad=np.array(self._euler_from_quaternion(orientation), dtype=float),
             linear_velocity_in_world=velocity,
             angular_velocity_in_world=omega_arr,
         )
@@ -603,7 +612,7 @@ class PybulletBackend(Backend):
     def _contact_points(self) -> tuple[Any, ...]:
         """The robot-plane contact points as pybullet reports them, queried once per step."""
         if self._points_cache is None:
-            points = self._call("getContactPoints", bodyA=self._robot, bodyB=self._plane)
+            points = self._get_contact_points(bodyA=self._robot, bodyB=self._plane)
             self._points_cache = tuple(points)
         return self._points_cache
 

@@ -102,11 +102,16 @@ class Recorder:
         self._rows = 0
         n = len(self.joint_names)
         # Column slices of each block; see log_columns for the order.
-        self._joints = slice(10, 10 + 5 * n)
         self._gear = slice(10 + 5 * n, 10 + 6 * n)
         self._feet = slice(10 + 6 * n, 14 + 6 * n)
-        self._refs = slice(14 + 6 * n, 20 + 8 * n)
+        self._base_refs = slice(14 + 8 * n, 20 + 8 * n)
         self._phase = 20 + 8 * n
+        # q, dq, tau, power, tau_stop, then q_ref, dq_ref: one slice each, written in place.
+        self._joint_blocks = tuple(
+            slice(start + k * n, start + (k + 1) * n)
+            for start, count in ((10, 5), (14 + 6 * n, 2))
+            for k in range(count)
+        )
         self._zmp = slice(21 + 8 * n, 21 + 8 * n + len(ZMP_COLUMNS))
 
     @property
@@ -156,14 +161,21 @@ class Recorder:
         row[1:4] = base.position_in_world
         row[4:7] = base.rpy_rad
         row[7:10] = base.linear_velocity_in_world
-        row[self._joints] = np.concatenate((q, dq, tau_Nm, tau_Nm * dq, tau_stop_Nm))
+        q_, dq_, tau_, power_, stop_, q_ref_, dq_ref_ = self._joint_blocks
+        row[q_] = q
+        row[dq_] = dq
+        row[tau_] = tau_Nm
+        np.multiply(tau_Nm, dq, out=row[power_])
+        row[stop_] = tau_stop_Nm
         row[self._feet] = (
             contacts.left.normal_force_N,
             contacts.right.normal_force_N,
             contacts.left.in_contact,
             contacts.right.in_contact,
         )
-        row[self._refs] = np.concatenate((q_ref, dq_ref, base_ref_in_world))
+        row[q_ref_] = q_ref
+        row[dq_ref_] = dq_ref
+        row[self._base_refs] = base_ref_in_world
         row[self._phase] = phase
         if zmp is not None and self.with_zmp:
             row[self._zmp] = zmp
