@@ -59,10 +59,11 @@ format: $(STAMP)  ## Apply ruff's formatter and autofixes
 	$(BIN)/ruff format runpattern tests benchmarks robots
 	$(BIN)/ruff check --fix runpattern tests benchmarks robots
 
-bench: $(STAMP)  ## Benchmarks (ratios measured in one run)
+bench: $(STAMP)  ## Benchmarks: pattern, IK, engine vs simulate (ratios in one process), make run's total
 	$(BIN)/python benchmarks/bench_pattern.py
 	$(BIN)/python benchmarks/bench_ik.py
 	$(BIN)/python benchmarks/bench_sim.py
+	$(BIN)/python benchmarks/bench_run.py
 
 clean:  ## Remove the virtual environment and caches
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis

@@ -5,7 +5,9 @@ at most 1 ms, inertia read from the URDF (``URDF_USE_INERTIA_FROM_FILE``, or
 pybullet recomputes it from the collision shapes), zero linear and angular
 damping on every link (the default damping slows the body in flight), the
 default velocity motors disabled (``VELOCITY_CONTROL`` with force 0) so that
-``TORQUE_CONTROL`` set before every step is the only actuation. In torque
+``TORQUE_CONTROL`` set before every step is the only actuation, and no joint
+speed clip (pybullet clips every joint at 100 rad/s by default: a wrist bouncing
+on its stop reached it, and the clip then threw the running robot over). In torque
 control pybullet reports no applied torque: the caller logs what it commands.
 
 The robot is loaded from a temporary copy of its URDF, removed right after
@@ -14,10 +16,10 @@ enforce them with constraints whose torque it does not report, and the simulate
 loop applies stops of its own instead (:mod:`runpattern.sim.joint_stops`); the
 limits are read from the original file (:attr:`PybulletBackend.joint_position_limits`).
 
-Rotor inertia: when the load spec lists rotors, the copy also has rotor links
-and each rotor is tied to its joint by a ``JOINT_GEAR`` constraint (see
-:mod:`runpattern.sim.rotor_inertia`); rotor joints are not actuated and rotor
-links are left out of the robot's mass.
+Rotor inertia: when the load spec lists rotors, each rotor is a separate
+fixed-base body of one degree of freedom (no shape: it touches and shows nothing),
+tied to its joint by a ``JOINT_GEAR`` constraint (see
+:mod:`runpattern.sim.rotor_inertia`); the robot itself is loaded unchanged.
 
 Friction: Bullet combines the friction coefficients of two touching bodies
 by multiplying them, so every robot link gets coefficient 1 and the plane the
@@ -57,7 +59,13 @@ from .backend import (
     SoleRectangle,
 )
 from .joint_stops import urdf_joint_limits, urdf_without_limits
-from .rotor_inertia import GearedRotor, reflected_inertia_kg_m2, urdf_with_rotors
+from .rotor_inertia import (
+    GearedRotor,
+    check_rotor_joints,
+    reflected_inertia_kg_m2,
+    rotor_urdf,
+    urdf_with_absolute_meshes,
+)
 
 __all__ = ["PybulletBackend", "import_pybullet"]
 
@@ -75,9 +83,17 @@ PLANE_VISUAL_HALF_EXTENTS_M = (50.0, 50.0, 0.001)
 GEAR_MAX_FORCE = 1e6
 """Impulse bound of a rotor's gear constraint, in pybullet's force units; never reached."""
 
+ROTOR_JOINT_INDEX = 0
+"""pybullet's index of a rotor body's one joint (:func:`~.rotor_inertia.rotor_urdf`)."""
+
 ROTOR_MAX_SPEED_RAD_S = 1e5
 """Speed limit of rotor joints in [rad/s] (pybullet's default 100 rad/s would clip
 a rotor turning 160 times faster than a joint)."""
+
+MAX_JOINT_SPEED_RAD_S = 1e5
+"""Speed limit of the robot's joints in [rad/s]: far above any motion, so that
+pybullet's default clip at 100 rad/s, which is no physics, never acts (a joint's
+speed rating is the report's to compare with, not the engine's to enforce)."""
 
 CAMERA_FOV_DEG = 60.0
 """Vertical field of view of the snapshot camera in [deg]."""
@@ -149,11 +165,11 @@ class PybulletBackend(Backend):
         self._joint_indices: list[int] = []
         self._dof_joint_indices: list[int] = []
         self._joint_index_by_name: dict[str, int] = {}
+        # (rotor body, its joint's index in the robot, gear ratio N) per rotor.
         self._rotor_pairs: list[tuple[int, int, float]] = []
         self._limits: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._reflected_kg_m2 = np.zeros(0)
-        # Maps (base, non-rotor joint) velocities onto every DoF pybullet has (rotors too).
-        self._gear_map = np.zeros((0, 0))
+        # Row/column of each actuated joint in pybullet's mass matrix.
         self._actuated_columns: list[int] = []
         self._link_index_by_name: dict[str, int] = {}
         self._foot_indices: tuple[int, int] = (0, 0)
@@ -219,16 +235,20 @@ class PybulletBackend(Backend):
         self._configure_links()
         self._disable_default_motors()
         self._gear_rotors(spec.rotors)
-        self._build_gear_map(spec)
+        base_dofs = 0 if spec.fixed_base else 6
+        self._actuated_columns = [
+            base_dofs + self._dof_joint_indices.index(index) for index in self._joint_indices
+        ]
 
     def _load_urdf(self, spec: RobotLoadSpec) -> int:
-        """Load a temporary copy of the URDF: actuated joints unlimited, rotor links if any."""
+        """Load a temporary copy of the URDF with the actuated joints unlimited."""
         original = spec.urdf_path.read_text(encoding="utf-8")
         self._limits = urdf_joint_limits(original, spec.joint_names)
+        check_rotor_joints(original, spec.rotors)
         self._reflected_kg_m2 = reflected_inertia_kg_m2(spec.joint_names, spec.rotors)
-        # urdf_with_rotors also makes mesh paths absolute, so the copy loads from anywhere.
-        text = urdf_with_rotors(
-            urdf_without_limits(original, spec.joint_names), spec.rotors, spec.urdf_path.parent
+        # Absolute mesh paths, so the copy loads from anywhere.
+        text = urdf_with_absolute_meshes(
+            urdf_without_limits(original, spec.joint_names), spec.urdf_path.parent
         )
         # pybullet loads only from files: an internal copy, removed right after loading.
         with tempfile.TemporaryDirectory(prefix="runpattern-urdf-") as folder:
@@ -252,63 +272,53 @@ class PybulletBackend(Backend):
             raise SimulationError(f"pybullet cannot load {str(original)!r}: {exc}") from exc
 
     def _gear_rotors(self, rotors: tuple[GearedRotor, ...]) -> None:
-        """Tie each rotor to its joint: rotor speed = −N × joint speed (JOINT_GEAR)."""
+        """Load one rotor body per rotor, geared to its joint: rotor speed = −N × joint speed."""
         self._rotor_pairs = []
-        for rotor in rotors:
-            rotor_index = self._link_index(rotor.rotor_link_name)
-            joint_index = self._link_index(self._spec_child_link(rotor.joint_name))
-            # JOINT_GEAR enforces q̇_A + ratio · q̇_B = 0 with A the rotor, B the joint.
-            constraint = self._call(
-                "createConstraint",
-                self._robot,
-                rotor_index,
-                self._robot,
-                joint_index,
-                jointType=self._p.JOINT_GEAR,
-                jointAxis=(0.0, 0.0, 1.0),
-                parentFramePosition=(0.0, 0.0, 0.0),
-                childFramePosition=(0.0, 0.0, 0.0),
-            )
-            self._call(
-                "changeConstraint",
-                constraint,
-                gearRatio=rotor.gear_ratio,
-                maxForce=GEAR_MAX_FORCE,
-                erp=0.0,
-            )
-            self._call(
-                "changeDynamics", self._robot, rotor_index, maxJointVelocity=ROTOR_MAX_SPEED_RAD_S
-            )
-            self._rotor_pairs.append((rotor_index, joint_index, rotor.gear_ratio))
+        if not rotors:
+            return
+        with tempfile.TemporaryDirectory(prefix="runpattern-rotors-") as folder:
+            for rotor in rotors:
+                path = Path(folder) / f"{rotor.joint_name}_rotor.urdf"
+                path.write_text(rotor_urdf(rotor), encoding="utf-8")
+                body = self._load_urdf_file(path, True, path)
+                self._gear_rotor(body, rotor)
 
-    def _build_gear_map(self, spec: RobotLoadSpec) -> None:
-        """The matrix G with q̇_all = G·[base twist; q̇ of the non-rotor joints].
-
-        Identity on the base and on every joint, −N from a joint to its rotor (the
-        gear's q̇_rotor = −N·q̇_joint); G has one row per DoF of pybullet's mass
-        matrix and is used to reduce it to the joints the gears leave free.
-        """
-        base_dofs = 0 if spec.fixed_base else 6
-        rotor_index_of = {joint: rotor for rotor, joint, _ in self._rotor_pairs}
-        ratio_of = {joint: ratio for _, joint, ratio in self._rotor_pairs}
-        rotor_links = set(rotor_index_of.values())
-        row_of = {index: base_dofs + k for k, index in enumerate(self._dof_joint_indices)}
-        free = [index for index in self._dof_joint_indices if index not in rotor_links]
-        column_of = {index: base_dofs + k for k, index in enumerate(free)}
-        gear_map = np.zeros((base_dofs + len(self._dof_joint_indices), base_dofs + len(free)))
-        gear_map[:base_dofs, :base_dofs] = np.eye(base_dofs)
-        for index in free:
-            gear_map[row_of[index], column_of[index]] = 1.0
-            if index in rotor_index_of:
-                gear_map[row_of[rotor_index_of[index]], column_of[index]] = -ratio_of[index]
-        self._gear_map = gear_map
-        self._actuated_columns = [column_of[index] for index in self._joint_indices]
-
-    def _spec_child_link(self, joint_name: str) -> str:
-        """Name of the child link of a joint (its pybullet index is the joint's)."""
-        index = self._joint_index_by_name[joint_name]
-        name_by_index = {i: name for name, i in self._link_index_by_name.items()}
-        return name_by_index[index]
+    def _gear_rotor(self, body: int, rotor: GearedRotor) -> None:
+        """Free a loaded rotor body's joint and tie it to the robot's joint (JOINT_GEAR)."""
+        self._call(
+            "setJointMotorControl2", body, ROTOR_JOINT_INDEX, self._p.VELOCITY_CONTROL, force=0.0
+        )
+        self._call(
+            "changeDynamics",
+            body,
+            ROTOR_JOINT_INDEX,
+            linearDamping=0.0,
+            angularDamping=0.0,
+            jointDamping=0.0,
+            maxJointVelocity=ROTOR_MAX_SPEED_RAD_S,
+        )
+        joint_index = self._joint_index_by_name[rotor.joint_name]
+        # JOINT_GEAR enforces q̇_A + ratio · q̇_B = 0 with A the rotor, B the joint; the
+        # row acts on the two joint coordinates only (it is a joint-space constraint).
+        constraint = self._call(
+            "createConstraint",
+            body,
+            ROTOR_JOINT_INDEX,
+            self._robot,
+            joint_index,
+            jointType=self._p.JOINT_GEAR,
+            jointAxis=(0.0, 0.0, 1.0),
+            parentFramePosition=(0.0, 0.0, 0.0),
+            childFramePosition=(0.0, 0.0, 0.0),
+        )
+        self._call(
+            "changeConstraint",
+            constraint,
+            gearRatio=rotor.gear_ratio,
+            maxForce=GEAR_MAX_FORCE,
+            erp=0.0,
+        )
+        self._rotor_pairs.append((body, joint_index, rotor.gear_ratio))
 
     def _index_model(self, spec: RobotLoadSpec) -> None:
         """Map joint and link names to pybullet indices; check the spec's names."""
@@ -376,8 +386,6 @@ class PybulletBackend(Backend):
     def _configure_links(self) -> None:
         """Zero damping and unit friction on all links; read masses and the base inertial frame."""
         self._mass_kg = 0.0
-        spec = self._require_robot()
-        rotor_links = {self._link_index(rotor.rotor_link_name) for rotor in spec.rotors}
         for link in [BASE_LINK_INDEX, *range(self._call("getNumJoints", self._robot))]:
             self._call(
                 "changeDynamics",
@@ -387,9 +395,9 @@ class PybulletBackend(Backend):
                 angularDamping=0.0,
                 jointDamping=0.0,
                 lateralFriction=ROBOT_LINK_FRICTION,
+                maxJointVelocity=MAX_JOINT_SPEED_RAD_S,
             )
-            if link not in rotor_links:
-                self._mass_kg += float(self._call("getDynamicsInfo", self._robot, link)[0])
+            self._mass_kg += float(self._call("getDynamicsInfo", self._robot, link)[0])
         info = self._call("getDynamicsInfo", self._robot, BASE_LINK_INDEX)
         self._base_inertial_position_in_link = np.asarray(info[3], dtype=float)
         self._base_inertial_orientation_xyzw = np.asarray(info[4], dtype=float)
@@ -465,23 +473,25 @@ class PybulletBackend(Backend):
     def joint_inertia_kg_m2(self) -> FloatArray:
         """Effective inertia 1/(M⁻¹)ᵢᵢ (n,) in [kg·m²] of each actuated joint, rotors included.
 
-        M is pybullet's mass matrix (``calculateMassMatrix``) at the current joint
-        positions, reduced through the gears (Gᵀ·M·G): the base and every other
-        joint free, each rotor turning −N times its joint.
+        M is pybullet's mass matrix (``calculateMassMatrix``) of the robot at the
+        current joint positions with each joint's reflected inertia N²·I_rotor
+        added on its diagonal (what the geared rotor bodies add): the base and
+        every other joint free.
         """
         self._require_robot()
         positions = [
             state[0] for state in self._call("getJointStates", self._robot, self._dof_joint_indices)
         ]
-        mass_matrix = np.asarray(self._call("calculateMassMatrix", self._robot, positions))
-        if mass_matrix.shape[0] != self._gear_map.shape[0]:
+        mass_matrix = np.array(self._call("calculateMassMatrix", self._robot, positions))
+        columns = self._actuated_columns
+        if mass_matrix.shape[0] <= max(columns, default=-1):
             raise SimulationError(
                 f"pybullet's mass matrix has {mass_matrix.shape[0]} DoFs; "
-                f"expected {self._gear_map.shape[0]}"
+                f"expected more than {max(columns)}"
             )
-        reduced = self._gear_map.T @ mass_matrix @ self._gear_map
-        inverse_diagonal = np.diag(np.linalg.inv(reduced))
-        return np.asarray(1.0 / inverse_diagonal[self._actuated_columns], dtype=float)
+        mass_matrix[columns, columns] += self._reflected_kg_m2
+        inverse_diagonal = np.diag(np.linalg.inv(mass_matrix))
+        return np.asarray(1.0 / inverse_diagonal[columns], dtype=float)
 
     @property
     def body_id(self) -> int:
@@ -536,9 +546,9 @@ class PybulletBackend(Backend):
 
     def _reset_rotors(self) -> None:
         """Put each rotor at −N times its joint's angle and speed (the gear's constraint)."""
-        for rotor_index, joint_index, ratio in self._rotor_pairs:
+        for body, joint_index, ratio in self._rotor_pairs:
             angle, speed = self._call("getJointState", self._robot, joint_index)[:2]
-            self._call("resetJointState", self._robot, rotor_index, -ratio * angle, -ratio * speed)
+            self._call("resetJointState", body, ROTOR_JOINT_INDEX, -ratio * angle, -ratio * speed)
 
     def _check_joint_array(self, values: FloatArray, name: str) -> None:
         """Raise when a joint array does not have one entry per actuated joint."""

@@ -1,9 +1,12 @@
-"""Reflected rotor inertia of geared joints, modelled as explicit geared rotors.
+"""Reflected rotor inertia of geared joints: one geared rotor body per joint.
 
 The paper models the servomotors' rotor inertia (Section 3.1). A rotor of
 inertia I_rotor turning N times faster than its joint adds to the joint-space
 equation of motion the reflected inertia I_r = N² · I_rotor on the joint's
-diagonal (plus a coupling of order N·I_rotor to the parent link's rotation).
+diagonal — the "armature" of pinocchio, MuJoCo and Featherstone's joint model
+(its other effect, a coupling of order N·I_rotor to the stator link's rotation,
+is 1/N of it, under 1 % for the gear ratios here, and is what every armature
+model leaves out).
 
 pybullet has no armature parameter (bullet3 issue 2249, whose maintainer
 suggests modelling the rotors explicitly with gear constraints). Options
@@ -20,16 +23,29 @@ weighed:
   the joints' effective inertia unknown to the prediction, the term then lags
   the torque by tens of steps, and a small biped that stands with explicit
   rotors rocked off its feet within a second. Rejected.
-* Explicit rotors (this module): a copy of the URDF gets, for every geared
-  joint, a rotor link attached to the joint's *parent* link (where the stator
-  sits) by a continuous joint on the same axis, with inertia I_rotor about
-  that axis; pybullet's ``JOINT_GEAR`` constraint then ties the rotor's speed
-  to −N times the joint's (:mod:`runpattern.sim.pybullet_backend` creates the
-  constraints). This is the physical system itself: the reflected inertia,
-  the order-N coupling and the rotor's gyroscopic terms come out of the
-  multibody dynamics, contacts included. A constant torque on a single
-  pendulum gives τ / (I_link + N²·I_rotor) to 1e-9
-  (tests/sim/test_rotor_inertia.py).
+* Rotor links inside the robot: for every geared joint a rotor link on the
+  joint's parent link, geared to the joint by ``JOINT_GEAR``. Physical, order-N
+  coupling included, but it doubles the robot's degrees of freedom and every
+  gear row then propagates its impulse through both ends of the same
+  66-DoF tree: HRP1 stood at about 1,000 engine steps/s against 7,000 without
+  rotors. Replaced (the formulation before this one).
+* pybullet's solver settings: fewer iterations, a residual threshold, the
+  MLCP solvers. 10 iterations instead of 50 halved the step time with rotor
+  links but changes the contact solution as well; a residual threshold never
+  ended the iterations earlier (the contacts keep the residual up); Dantzig's
+  MLCP missed the joint torques by up to 130 N·m rms. Rejected.
+* One rotor body per joint (this module): a separate fixed-base body with one
+  continuous joint whose rotor link has inertia I_rotor about its axis, tied to
+  the robot's joint by ``JOINT_GEAR`` (rotor speed = −N × joint speed; the
+  backend, :mod:`runpattern.sim.pybullet_backend`, loads them and creates the
+  constraints). The gear row acts on the joint coordinate only, so the
+  rotor's kinetic energy is ½·I_rotor·(N·q̇)² = ½·I_r·q̇²: exactly the joint-space
+  armature, no more, and the robot keeps its own degrees of freedom. HRP1's
+  logged torques then match pinocchio's inverse dynamics with
+  ``model.armature`` = N²·I_rotor to rounding (tests/sim/test_rotor_inertia.py),
+  and the engine steps 1.5–2× faster than with rotor links, as fast as with
+  pybullet's own position motors on every joint (one constraint row each). A
+  constant torque on a single pendulum gives τ / (I_link + N²·I_rotor) to 1e-9.
 
 The joint torque is applied at the output joint, so the rotor is driven
 through the gear: what is logged as ``tau_<joint>`` is the motor torque
@@ -55,24 +71,23 @@ from runpattern.errors import SimulationError
 __all__ = [
     "ROTOR_MASS_KG",
     "GearedRotor",
+    "check_rotor_joints",
     "gearbox_torque_Nm",
     "geared_rotors",
     "reflected_inertia_kg_m2",
-    "urdf_with_rotors",
+    "rotor_urdf",
+    "urdf_with_absolute_meshes",
 ]
 
 FloatArray = NDArray[np.float64]
 
 ROTOR_MASS_KG = 1e-3
 """Stand-in mass of a rotor link in [kg]: pybullet needs a positive mass; the real
-rotor mass is already part of the link masses, so the backend leaves it out of
-the robot's mass."""
+rotor mass is already part of the link masses, and the rotor body, fixed in the
+world, is not part of the robot."""
 
-ROTOR_JOINT_SUFFIX = "__rotor"
-"""Suffix of the generated rotor joint's name after the geared joint's name."""
-
-ROTOR_LINK_SUFFIX = "__rotor_link"
-"""Suffix of the generated rotor link's name (link and joint names must differ)."""
+ROTOR_JOINT_NAME = "rotor"
+"""Name of the one joint of a rotor body (its pybullet joint index is 0)."""
 
 ROTATING_JOINT_TYPES = ("revolute", "continuous")
 """URDF joint types that can carry a rotor."""
@@ -107,16 +122,6 @@ class GearedRotor:
     def reflected_inertia_kg_m2(self) -> float:
         """I_r = N² · I_rotor in [kg·m²]."""
         return self.gear_ratio**2 * self.rotor_inertia_kg_m2
-
-    @property
-    def rotor_joint_name(self) -> str:
-        """Name of the generated rotor joint."""
-        return self.joint_name + ROTOR_JOINT_SUFFIX
-
-    @property
-    def rotor_link_name(self) -> str:
-        """Name of the generated rotor link."""
-        return self.joint_name + ROTOR_LINK_SUFFIX
 
 
 def geared_rotors(
@@ -178,66 +183,63 @@ def _disk_inertia(axis: FloatArray, inertia_kg_m2: float) -> FloatArray:
     return 0.5 * inertia_kg_m2 * (np.eye(3) + np.outer(axis, axis))
 
 
-def _rotor_elements(joint: ET.Element, rotor: GearedRotor) -> tuple[ET.Element, ET.Element]:
-    """The rotor link and its joint, copying the geared joint's parent, origin and axis."""
-    axis_element = joint.find("axis")
-    axis_text = "1 0 0" if axis_element is None else axis_element.get("xyz", "1 0 0")
-    axis = np.array([float(v) for v in axis_text.split()])
-    axis = axis / np.linalg.norm(axis)
-    tensor = _disk_inertia(axis, rotor.rotor_inertia_kg_m2)
-    link = ET.Element("link", name=rotor.rotor_link_name)
+_INERTIA_COMPONENTS = {
+    "ixx": (0, 0),
+    "ixy": (0, 1),
+    "ixz": (0, 2),
+    "iyy": (1, 1),
+    "iyz": (1, 2),
+    "izz": (2, 2),
+}
+
+
+def _inertial(link: ET.Element, mass_kg: float, tensor_kg_m2: FloatArray) -> None:
     inertial = ET.SubElement(link, "inertial")
     ET.SubElement(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
-    ET.SubElement(inertial, "mass", value=repr(ROTOR_MASS_KG))
-    components = {
-        "ixx": (0, 0),
-        "ixy": (0, 1),
-        "ixz": (0, 2),
-        "iyy": (1, 1),
-        "iyz": (1, 2),
-        "izz": (2, 2),
-    }
-    ET.SubElement(inertial, "inertia", {k: repr(float(tensor[ij])) for k, ij in components.items()})
-    rotor_joint = ET.Element("joint", name=rotor.rotor_joint_name, type="continuous")
-    parent = joint.find("parent")
-    if parent is None:
-        raise SimulationError(f"joint {rotor.joint_name!r} has no parent link")
-    ET.SubElement(rotor_joint, "parent", link=parent.get("link", ""))
-    ET.SubElement(rotor_joint, "child", link=rotor.rotor_link_name)
-    origin = joint.find("origin")
+    ET.SubElement(inertial, "mass", value=repr(mass_kg))
     ET.SubElement(
-        rotor_joint,
-        "origin",
-        xyz="0 0 0" if origin is None else origin.get("xyz", "0 0 0"),
-        rpy="0 0 0" if origin is None else origin.get("rpy", "0 0 0"),
+        inertial,
+        "inertia",
+        {k: repr(float(tensor_kg_m2[ij])) for k, ij in _INERTIA_COMPONENTS.items()},
     )
-    ET.SubElement(rotor_joint, "axis", xyz=" ".join(repr(float(v)) for v in axis))
-    return link, rotor_joint
 
 
-def _absolute_mesh_paths(root: ET.Element, mesh_dir: Path) -> None:
-    """Make relative mesh file names absolute, so the copy loads from anywhere."""
-    for mesh in root.iter("mesh"):
-        filename = mesh.get("filename", "")
-        if filename and "://" not in filename and not Path(filename).is_absolute():
-            mesh.set("filename", str((mesh_dir / filename).resolve()))
+def rotor_urdf(rotor: GearedRotor) -> str:
+    """The URDF of one rotor body: a stator (its fixed base) and the rotor on a z-axis joint.
+
+    The rotor link is a thin disk of inertia I_rotor about z (I_rotor/2 across);
+    loaded with a fixed base, the body has the one degree of freedom the gear
+    ties to the joint. No collision or visual shape: it touches and shows nothing.
+    """
+    axis = np.array([0.0, 0.0, 1.0])
+    root = ET.Element("robot", name=f"{rotor.joint_name}_rotor")
+    stator = ET.SubElement(root, "link", name="stator")
+    _inertial(stator, ROTOR_MASS_KG, _disk_inertia(axis, rotor.rotor_inertia_kg_m2))
+    disk = ET.SubElement(root, "link", name="disk")
+    _inertial(disk, ROTOR_MASS_KG, _disk_inertia(axis, rotor.rotor_inertia_kg_m2))
+    joint = ET.SubElement(root, "joint", name=ROTOR_JOINT_NAME, type="continuous")
+    ET.SubElement(joint, "parent", link="stator")
+    ET.SubElement(joint, "child", link="disk")
+    ET.SubElement(joint, "origin", xyz="0 0 0", rpy="0 0 0")
+    ET.SubElement(joint, "axis", xyz="0 0 1")
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")
 
 
-def urdf_with_rotors(urdf_text: str, rotors: Sequence[GearedRotor], urdf_dir: Path) -> str:
-    """A copy of a URDF with one rotor link and joint per geared joint.
+def _parse_urdf(urdf_text: str) -> ET.Element:
+    try:
+        return ET.fromstring(urdf_text)
+    except ET.ParseError as exc:
+        raise SimulationError(f"URDF does not parse: {exc}") from exc
 
-    Args:
-        urdf_text: The robot's URDF.
-        rotors: Rotors to add.
-        urdf_dir: Folder of the original URDF (relative mesh paths are made absolute).
+
+def check_rotor_joints(urdf_text: str, rotors: Sequence[GearedRotor]) -> None:
+    """Raise unless every rotor's joint is in the URDF and rotates.
 
     Raises:
         SimulationError: The URDF does not parse, or a rotor's joint is missing or not rotating.
     """
-    try:
-        root = ET.fromstring(urdf_text)
-    except ET.ParseError as exc:
-        raise SimulationError(f"URDF does not parse: {exc}") from exc
+    root = _parse_urdf(urdf_text)
     joints = {joint.get("name", ""): joint for joint in root.findall("joint")}
     for rotor in rotors:
         joint = joints.get(rotor.joint_name)
@@ -250,8 +252,23 @@ def urdf_with_rotors(urdf_text: str, rotors: Sequence[GearedRotor], urdf_dir: Pa
                 f"joint {rotor.joint_name!r} is {joint.get('type')!r}; "
                 f"a rotor needs one of {ROTATING_JOINT_TYPES}"
             )
-        root.extend(_rotor_elements(joint, rotor))
-    _absolute_mesh_paths(root, urdf_dir)
+
+
+def urdf_with_absolute_meshes(urdf_text: str, urdf_dir: Path) -> str:
+    """A copy of a URDF whose relative mesh file names are made absolute (it loads from anywhere).
+
+    Args:
+        urdf_text: The robot's URDF.
+        urdf_dir: Folder of the original URDF.
+
+    Raises:
+        SimulationError: The URDF does not parse.
+    """
+    root = _parse_urdf(urdf_text)
+    for mesh in root.iter("mesh"):
+        filename = mesh.get("filename", "")
+        if filename and "://" not in filename and not Path(filename).is_absolute():
+            mesh.set("filename", str((urdf_dir / filename).resolve()))
     # pybullet misreads names in very long lines: write one element per line.
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")

@@ -59,7 +59,7 @@ def test_same_gains_without_rotors_shake_the_light_biped_down(make_biped, crouch
 
 
 def test_record_every_thins_the_log(make_biped, crouch):
-    backend = make_biped()
+    backend = make_biped(rotors=True)  # these gains need the rotors to stand (above)
     refs = _standing_refs(backend, crouch, 0.1)
     controller = PaperPDController(resolve_gains({name: name for name in backend.joint_names}))
     result = simulate(backend, controller, refs, options=LoopOptions(record_every=10))
