@@ -235,11 +235,34 @@ def leg_lengths_m(legs: Sequence[LegIK], q_rad: FloatArray) -> FloatArray:
         legs: Leg IK (their chains give the FK), left then right.
         q_rad: Joint angles (N, n_joints) in the robot's joint order.
     """
-    lengths = np.zeros((len(legs), q_rad.shape[0]))
+    n = q_rad.shape[0]
+    lengths = np.zeros((len(legs), n))
     for s, leg in enumerate(legs):
-        columns = list(leg.chain.joint_indices)
-        for k in range(q_rad.shape[0]):
-            lengths[s, k] = -leg.chain.sole_pose_in_body(q_rad[k, columns])[0][2]
+        # The chain's product of exponentials (LegChain.sole_pose_in_body), every row at once.
+        chain = leg.chain
+        rotation = np.broadcast_to(np.eye(3), (n, 3, 3))
+        translation = np.zeros((n, 3))
+        for axis, point, is_revolute, column in zip(
+            chain.axes_in_body, chain.points_in_body, chain.revolute, chain.joint_indices,
+            strict=True,
+        ):  # fmt: skip
+            angle = q_rad[:, column]
+            if is_revolute:
+                x, y, z = axis
+                skew = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+                step = (
+                    np.eye(3)
+                    + np.sin(angle)[:, None, None] * skew
+                    + (1.0 - np.cos(angle))[:, None, None] * (skew @ skew)
+                )
+                step_t = point - step @ point
+            else:
+                step = np.broadcast_to(np.eye(3), (n, 3, 3))
+                step_t = axis * angle[:, None]
+            translation = translation + (rotation @ step_t[:, :, None])[:, :, 0]
+            rotation = rotation @ step
+        sole = (rotation @ chain.sole_position_in_body)[:, 2] + translation[:, 2]
+        lengths[s] = -sole
     return lengths
 
 
