@@ -1,8 +1,9 @@
 """Output folders: checked before any work, rendered in memory, written as a whole.
 
-Every output is rendered in memory first (:func:`csv_bytes`, :func:`png_bytes`;
-the files of a solved pattern, :func:`pattern_files`, and of a run directory,
-:func:`run_files`). A command that writes:
+Every output is rendered in memory first (:func:`csv_bytes`, :func:`parquet_bytes`,
+:func:`png_bytes`; the files of a solved pattern, :func:`pattern_files`, and of a
+run directory, :func:`run_files`, its log as Parquet or CSV, :class:`LogFormat`).
+A command that writes:
 
 1. checks its ``--out`` before any work (:func:`check_output_folder`,
    :func:`check_output_file`): not a file where a folder belongs, a writable

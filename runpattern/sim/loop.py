@@ -126,7 +126,7 @@ class SimulationResult:
     """What a run leaves.
 
     Attributes:
-        log: The ``log.csv`` table.
+        log: The log table (``log.parquet`` or ``log.csv``).
         info: Run facts outside the log (fall, slips, mass, step).
         summary: The ``summary.json`` numbers.
         snapshots: Rendered frames.

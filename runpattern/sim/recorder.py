@@ -1,4 +1,4 @@
-"""Preallocated log buffers for a run, turned into the ``log.csv`` table at the end.
+"""Preallocated log buffers for a run, turned into the log table at the end.
 
 Every row is written into one preallocated float64 matrix through fixed column
 slices (no per-step dict or DataFrame building). Column contract, in order:
@@ -189,7 +189,7 @@ class Recorder:
         self._buffer[row, self._gear] = tau_gear_Nm
 
     def to_dataframe(self) -> pd.DataFrame:
-        """The recorded rows as the ``log.csv`` table (contacts bool, phase by name)."""
+        """The recorded rows as the log table (contacts bool, phase by name)."""
         frame = pd.DataFrame(self._buffer[: self._rows].copy(), columns=self.columns)
         for column in ("contact_left", "contact_right"):
             frame[column] = frame[column].astype(bool)

@@ -43,8 +43,10 @@ weighed:
   armature, no more, and the robot keeps its own degrees of freedom. HRP1's
   logged torques then match pinocchio's inverse dynamics with
   ``model.armature`` = N²·I_rotor to rounding (tests/sim/test_rotor_inertia.py),
-  and the engine steps 1.5–2× faster than with rotor links, as fast as with
-  pybullet's own position motors on every joint (one constraint row each). A
+  and the engine steps HRP1 1.75× faster than with rotor links (2,245 against
+  1,283 steps/s standing, same process), about as fast as with pybullet's own
+  position motors on every joint (2,426; one constraint row each), 3.8× slower
+  than without rotors (``benchmarks/bench_sim.py``). A
   constant torque on a single pendulum gives τ / (I_link + N²·I_rotor) to 1e-9.
 
 The joint torque is applied at the output joint, so the rotor is driven
