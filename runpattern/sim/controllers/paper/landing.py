@@ -16,10 +16,24 @@ landing leg's planned sole height is then replayed shifted in time so that it
 reaches the ground at t_L (sole z target at time t = planned sole z at
 t − (t_L − t_B), t_B the planned landing), while its horizontal position
 relative to the body stays as planned. The leg's joint references come from
-the leg IK of that target, expressed in the measured body frame. The
-modification ends at the measured touchdown of that foot, and the leg returns
-to its original references over RESUME_S (a robot that lands late would
-otherwise see its references jump into mid-support).
+the leg IK of that target, expressed in the measured body frame.
+
+Three rules keep the modification on the planned flight (docs/faithful_mode.md,
+"Second attempt", gives the runs that showed each one):
+
+- A takeoff is the planned flight's only from the middle of the support before
+  it on: an earlier moment with both feet off the floor is a bounce off the
+  landing, and taking it for a takeoff would re-plan the *other* leg for a
+  landing one step ahead and extend it to the floor.
+- The touchdown is a foot carrying a normal force: pybullet also reports
+  contact points within its margin, millimetres above the floor, with zero force.
+- After the touchdown the leg takes up the original motion at once, at its
+  planned rates (it goes on shortening under the falling body), with the offset
+  between its re-planned and its original angles at the touchdown fading out
+  linearly by the planned takeoff ("the motion resumes its original trajectory
+  to achieve the next takeoff"). Holding the re-planned angles at the touchdown
+  and returning to the plan within a few tens of ms makes the leg rigid at the
+  impact and then asks it to shorten at once: the foot leaves the floor again.
 """
 
 from __future__ import annotations
@@ -56,6 +70,11 @@ class LandingTable:
         next_touchdown: Index of the next planned touchdown at or after each sample (N,);
             N where there is none.
         next_side: :attr:`Side.index` of the leg landing at that touchdown, (N,); −1 if none.
+        earliest_takeoff: First sample at which a measured takeoff starts the flight
+            that ends at ``next_touchdown`` (N,): the middle of the planned support
+            before that flight.
+        next_takeoff: Index of the next planned takeoff (support → flight) at or after
+            each sample (N,); N where there is none.
         base_height_ref: Planned body-frame height at each sample, (N,) in [m].
         com_minus_base_height: Planned CoM height minus body height, (N,) in [m].
         com_minus_base_rate: Its time derivative, (N,) in [m/s].
@@ -66,6 +85,8 @@ class LandingTable:
     sole_height_in_world: FloatArray
     next_touchdown: NDArray[np.int64]
     next_side: NDArray[np.int64]
+    earliest_takeoff: NDArray[np.int64]
+    next_takeoff: NDArray[np.int64]
     base_height_ref: FloatArray
     com_minus_base_height: FloatArray
     com_minus_base_rate: FloatArray
@@ -106,27 +127,66 @@ def landing_table(references: JointReferences, legs: Sequence[LegIK]) -> Landing
             index += 1
         if index < len(touchdowns):
             next_touchdown[k], next_side[k] = touchdowns[index]
+    earliest_takeoff, next_takeoff = _takeoff_indices(phase, next_touchdown)
     if references.com_position_ref_in_world is None:
         offset = np.zeros(n)
     else:
         offset = references.com_position_ref_in_world[:, 2] - base_z
     rate = np.gradient(offset, references.dt_s)
-    return LandingTable(sole, rotation, height, next_touchdown, next_side, base_z, offset, rate)
+    return LandingTable(
+        sole,
+        rotation,
+        height,
+        next_touchdown,
+        next_side,
+        earliest_takeoff,
+        next_takeoff,
+        base_z,
+        offset,
+        rate,
+    )
 
 
-#: Time over which the landing leg goes back from its re-planned references to the
-#: original ones after the touchdown ("the motion resumes its original trajectory"),
-#: in [s]: a jump back would kick the ground when the robot lands late.
-RESUME_S = 0.03
+def _takeoff_indices(
+    phase: NDArray[np.int64], next_touchdown: NDArray[np.int64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Per sample: the earliest takeoff of the flight ahead, and the next planned takeoff.
+
+    The flight ahead of sample k ends at next_touchdown[k]; it starts at the last
+    takeoff (a support sample followed by a flight sample) before that touchdown,
+    and its support started at the last change into a support phase before that.
+    """
+    n = len(phase)
+    flight = phase == Phase.FLIGHT
+    changed = np.flatnonzero(phase[1:] != phase[:-1]) + 1
+    takeoffs = changed[flight[changed]]
+    if takeoffs.size == 0:
+        return np.zeros(n, dtype=np.int64), np.full(n, n, dtype=np.int64)
+    support_starts = np.concatenate(([0], changed[~flight[changed]]))
+    # The next takeoff at or after each sample.
+    position = np.searchsorted(takeoffs, np.arange(n), side="left")
+    next_takeoff = np.append(takeoffs, n)[position].astype(np.int64)
+    # The takeoff starting the flight that ends at each sample's next touchdown,
+    # then the start of the support before it.
+    flight_index = np.searchsorted(takeoffs, next_touchdown, side="left") - 1
+    has_flight = flight_index >= 0
+    start = takeoffs[np.maximum(flight_index, 0)]
+    support = support_starts[np.searchsorted(support_starts, start, side="left") - 1]
+    earliest = np.where(has_flight, (support + start) // 2, 0).astype(np.int64)
+    return earliest, next_takeoff
 
 
 @dataclass(frozen=True)
 class _Blend:
-    """The return to the plan after a modified landing."""
+    """The return to the plan after a modified landing, reached at end_step.
+
+    offset_rad is the re-planned minus the original angles of the leg at the touchdown.
+    """
 
     start_step: int
+    end_step: int
     side: Side
-    angles_rad: FloatArray
+    offset_rad: FloatArray
 
 
 @dataclass
@@ -217,16 +277,20 @@ class LandingModification:
             Possibly modified (q_ref, dq_ref).
         """
         airborne = not (contacts.left.in_contact or contacts.right.in_contact)
-        if airborne and self._flight is None:
+        if airborne and self._flight is None and k >= self.table.earliest_takeoff[k]:
             self._start_flight(k, t, base)
         flight = self._flight
         if flight is None:
             return self._blended(k, q_ref, dq_ref)
-        landed = (contacts.left, contacts.right)[flight.side.index].in_contact
+        foot = (contacts.left, contacts.right)[flight.side.index]
+        landed = foot.in_contact and foot.normal_force_N > 0.0
         if landed or k > flight.touchdown_index + round(abs(flight.shift_s) / self.dt_s) + 1:
             self._flight = None
             if self._previous is not None:
-                self._blend = _Blend(k, flight.side, self._previous)
+                end = max(int(self.table.next_takeoff[flight.touchdown_index]), k + 1)
+                columns = list(self.legs[flight.side.index].chain.joint_indices)
+                offset = self._previous - q_ref[columns]
+                self._blend = _Blend(k, end, flight.side, offset)
             self._previous = None
             return self._blended(k, q_ref, dq_ref)
         return self._replanned(k, t, base, flight, q_ref, dq_ref)
@@ -234,20 +298,21 @@ class LandingModification:
     def _blended(
         self, k: int, q_ref: FloatArray, dq_ref: FloatArray
     ) -> tuple[FloatArray, FloatArray]:
-        """After landing, resume the original trajectory over RESUME_S, without a jump."""
+        """After landing, resume the original trajectory by the planned takeoff, without a jump."""
         blend = self._blend
         if blend is None:
             return q_ref, dq_ref
-        steps = max(1, round(RESUME_S / self.dt_s))
-        share = (k - blend.start_step) / steps
+        span_s = (blend.end_step - blend.start_step) * self.dt_s
+        share = (k - blend.start_step) / (blend.end_step - blend.start_step)
         if share >= 1.0:
             self._blend = None
             return q_ref, dq_ref
         columns = list(self.legs[blend.side.index].chain.joint_indices)
         q, dq = q_ref.copy(), dq_ref.copy()
-        gap = q_ref[columns] - blend.angles_rad
-        q[columns] = blend.angles_rad + share * gap
-        dq[columns] = share * dq_ref[columns] + gap / RESUME_S
+        # The original motion from the touchdown on, its offset fading out: the leg
+        # keeps the planned rates (it goes on shortening under the falling body).
+        q[columns] = q_ref[columns] + (1.0 - share) * blend.offset_rad
+        dq[columns] = dq_ref[columns] - blend.offset_rad / span_s
         return q, dq
 
     def _replanned(

@@ -89,3 +89,119 @@ def test_a_low_takeoff_lands_early_and_retracts_the_leg(setup) -> None:  # type:
     )
     knee = legs[0].chain.joint_indices[3]
     assert q[knee] != pytest.approx(references.q_ref_rad[j, knee], abs=1e-4)
+
+
+def _first_flight(references: JointReferences) -> int:
+    return int(np.argmax(references.phase == Phase.FLIGHT))
+
+
+def test_table_knows_each_flights_takeoffs(setup) -> None:  # type: ignore[no-untyped-def]
+    references, _, table = setup
+    phase = references.phase
+    k = _first_flight(references)
+    # The first flight starts at the planned takeoff k; its support (right) started at
+    # the last change into a support phase before k; the earliest takeoff is midway.
+    support = max(j for j in range(1, k) if phase[j] != phase[j - 1])
+    assert phase[support] == Phase.RIGHT_SUPPORT
+    assert table.earliest_takeoff[support] == (support + k) // 2
+    assert table.earliest_takeoff[k] == (support + k) // 2
+    assert table.next_takeoff[support] == k and table.next_takeoff[k] == k
+    # After the touchdown the next takeoff is the end of the left support.
+    touchdown = int(table.next_touchdown[k])
+    end = int(table.next_takeoff[touchdown])
+    assert phase[end - 1] == Phase.LEFT_SUPPORT and phase[end] == Phase.FLIGHT
+
+
+def test_a_bounce_early_in_support_is_no_takeoff(setup) -> None:  # type: ignore[no-untyped-def]
+    references, legs, table = setup
+    k = _first_flight(references)
+    touchdown = int(table.next_touchdown[k])
+    bounce = touchdown + 5  # 5 ms into the planned left support: both feet off the floor
+    assert bounce < table.earliest_takeoff[bounce]
+    modification = LandingModification(table, legs, references.dt_s, G)
+    q, dq = modification.modify(
+        bounce,
+        bounce * references.dt_s,
+        _base(references, bounce, dz=0.02),
+        AIR,
+        references.q_ref_rad[bounce],
+        references.dq_ref_rad_s[bounce],
+    )
+    assert modification.shifts_s == []  # no flight started, no leg re-planned
+    np.testing.assert_array_equal(q, references.q_ref_rad[bounce])
+    np.testing.assert_array_equal(dq, references.dq_ref_rad_s[bounce])
+
+
+def _fly_low(references, legs, table):  # type: ignore[no-untyped-def]
+    """A flight from a 1 cm low takeoff, re-planned up to 10 steps before its touchdown."""
+    k = _first_flight(references)
+    modification = LandingModification(table, legs, references.dt_s, G)
+    touchdown = int(table.next_touchdown[k])
+    for j in range(k, touchdown - 10):
+        modification.modify(
+            j,
+            j * references.dt_s,
+            _base(references, j, dz=-0.01),
+            AIR,
+            references.q_ref_rad[j],
+            references.dq_ref_rad_s[j],
+        )
+    return modification, touchdown - 10
+
+
+def test_a_grazing_contact_is_no_touchdown(setup) -> None:  # type: ignore[no-untyped-def]
+    references, legs, table = setup
+    modification, j = _fly_low(references, legs, table)
+    grazing = FootContacts(ContactReading(0.0, True), ContactReading(0.0, False))
+    q, _ = modification.modify(
+        j,
+        j * references.dt_s,
+        _base(references, j, dz=-0.01),
+        grazing,
+        references.q_ref_rad[j],
+        references.dq_ref_rad_s[j],
+    )
+    knee = legs[0].chain.joint_indices[3]
+    # Still re-planned: the left knee is not on its original reference.
+    assert q[knee] != pytest.approx(references.q_ref_rad[j, knee], abs=1e-4)
+
+
+def test_after_touchdown_the_leg_resumes_the_plan_by_the_takeoff(setup) -> None:  # type: ignore[no-untyped-def]
+    references, legs, table = setup
+    modification, j = _fly_low(references, legs, table)
+    columns = list(legs[0].chain.joint_indices)
+    replanned, _ = modification.modify(
+        j - 1,
+        (j - 1) * references.dt_s,
+        _base(references, j - 1, dz=-0.01),
+        AIR,
+        references.q_ref_rad[j - 1],
+        references.dq_ref_rad_s[j - 1],
+    )
+    loaded = FootContacts(ContactReading(500.0, True), ContactReading(0.0, False))
+    q_ref, dq_ref = references.q_ref_rad, references.dq_ref_rad_s
+    q, dq = modification.modify(
+        j, j * references.dt_s, _base(references, j), loaded, q_ref[j], dq_ref[j]
+    )
+    end = int(table.next_takeoff[int(table.next_touchdown[_first_flight(references)])])
+    offset = replanned[columns] - q_ref[j, columns]
+    assert np.max(np.abs(offset)) > 1e-3  # [rad]: the landing really was re-planned
+    # At the touchdown: the re-planned angles, moving at the planned rates less the
+    # offset spread over the rest of the planned support.
+    np.testing.assert_allclose(q[columns], replanned[columns], atol=1e-12)
+    span_s = (end - j) * references.dt_s
+    np.testing.assert_allclose(dq[columns], dq_ref[j, columns] - offset / span_s, atol=1e-12)
+    # Halfway: half the offset left; at the planned takeoff: the original references.
+    half = (j + end) // 2
+    q_half, _ = modification.modify(
+        half, half * references.dt_s, _base(references, half), loaded, q_ref[half], dq_ref[half]
+    )
+    share = (half - j) / (end - j)
+    np.testing.assert_allclose(
+        q_half[columns], q_ref[half, columns] + (1 - share) * offset, atol=1e-12
+    )
+    q_end, dq_end = modification.modify(
+        end, end * references.dt_s, _base(references, end), loaded, q_ref[end], dq_ref[end]
+    )
+    np.testing.assert_array_equal(q_end, q_ref[end])
+    np.testing.assert_array_equal(dq_end, dq_ref[end])
