@@ -81,6 +81,7 @@ from .pattern.walking import (
 )
 from .pattern.walking import DEFAULT_SWING_HEIGHT_M as DEFAULT_WALK_SWING_HEIGHT_M
 from .sim.backend import MAX_DT_S
+from .sim.contact import FootContact
 from .sim.controllers.gains import PDGain
 from .sim.controllers.running.options import ArmSwingMode, StabilisedOptions
 from .sim.controllers.walking.stabiliser import WalkStabiliserSettings
@@ -154,6 +155,8 @@ MAX_PREVIEW_WEIGHT = 1e12
 MIN_SIM_DT_S = 1e-5
 #: Largest ground friction coefficient [-].
 MAX_FRICTION = 10.0
+#: Largest torsional friction length of a foot in [m] (a sole's mean radius is ~0.07 m).
+MAX_SPINNING_FRICTION_M = 1.0
 #: Largest number of pybullet constraint-solver iterations per step.
 MAX_SOLVER_ITERATIONS = 1000
 #: Largest log rate in [Hz] (a row per step at the finest step is 1e5; nobody needs it).
@@ -228,6 +231,18 @@ _RUN = RunSettings()
 _CONTROLLER = ControllerSettings()
 _STABILISED = StabilisedOptions()
 _WALK = WalkStabiliserSettings()
+_FOOT_CONTACT = FootContact()
+
+
+class FootContactSpec(_StrictModel):
+    """``sim.foot_contact:`` contact parameters of the feet (runpattern.sim.contact)."""
+
+    spinning_friction: float = Field(
+        _FOOT_CONTACT.spinning_friction_m,
+        ge=0.0,
+        le=MAX_SPINNING_FRICTION_M,
+        description="torsional friction length of each foot, the sole's mean radius [m]",
+    )
 
 
 class StabilisedSpec(_StrictModel):
@@ -321,6 +336,9 @@ class SimSpec(_StrictModel):
     torque_limits: bool = Field(
         _RUN.torque_limits, description="clip each joint's torque to actuators.yaml's torque limit"
     )
+    foot_contact: FootContactSpec = Field(
+        default_factory=FootContactSpec, description="contact parameters of the feet"
+    )
     # Walking stabiliser (controller: stabilised on a walk spec; runpattern.sim.controllers
     # .walking): CoP bound and damping on the stance ankles, trunk attitude on the hips.
     walk_cop_margin: float = Field(
@@ -385,6 +403,7 @@ class SimSpec(_StrictModel):
             snapshots=self.snapshots,
             gif_frames=self.gif_frames,
             torque_limits=self.torque_limits,
+            foot_contact=FootContact(spinning_friction_m=self.foot_contact.spinning_friction),
         )
         controller = ControllerSettings(
             kind=ControllerKind(self.controller),

@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .contact import FootContact
 from .rotor_inertia import GearedRotor, geared_rotors
 
 if TYPE_CHECKING:
@@ -67,12 +68,14 @@ class SimSettings:
         lateral_friction: Friction coefficient of the ground plane (dimensionless).
         solver_iterations: Constraint-solver iterations per step.
         gravity_m_s2: Magnitude of gravity in [m/s^2], along −z.
+        foot_contact: Contact parameters of the feet (:mod:`runpattern.sim.contact`).
     """
 
     dt_s: float = DEFAULT_DT_S
     lateral_friction: float = DEFAULT_LATERAL_FRICTION
     solver_iterations: int = DEFAULT_SOLVER_ITERATIONS
     gravity_m_s2: float = STANDARD_GRAVITY_M_S2
+    foot_contact: FootContact = field(default_factory=FootContact)
 
 
 @dataclass(frozen=True)

@@ -204,6 +204,9 @@ class PybulletBackend(Backend):
         self._spec = spec
         self._index_model(spec)
         self._configure_links()
+        if dynamics := self._settings.foot_contact.dynamics():
+            for link in sorted(self._foot_groups[0] | self._foot_groups[1]):
+                self._call("changeDynamics", self._robot, link, **dynamics)
         self._disable_default_motors()
         self._gear_rotors(spec.rotors)
         self._build_gear_map(spec)

@@ -19,6 +19,7 @@ from .backend import (
     DEFAULT_SOLVER_ITERATIONS,
     SimSettings,
 )
+from .contact import FootContact
 from .controllers.gains import PDGain
 from .controllers.running.options import StabilisedOptions
 from .controllers.walking.stabiliser import WalkStabiliserSettings
@@ -57,6 +58,7 @@ class RunSettings:
         snapshots: PNG frames spread over the run.
         gif_frames: Frames of the animated GIF over the run's last seconds.
         torque_limits: Clip every joint torque to its actuator's limit.
+        foot_contact: Contact parameters of the feet.
     """
 
     dt_s: float = DEFAULT_DT_S
@@ -69,6 +71,7 @@ class RunSettings:
     snapshots: int = 8
     gif_frames: int = 40
     torque_limits: bool = False
+    foot_contact: FootContact = field(default_factory=FootContact)
 
     @property
     def record_every(self) -> int:
@@ -82,6 +85,7 @@ class RunSettings:
             lateral_friction=self.friction,
             solver_iterations=self.solver_iterations,
             gravity_m_s2=gravity_m_s2,
+            foot_contact=self.foot_contact,
         )
 
 
