@@ -17,6 +17,6 @@ pattern:
 sim:
   controller: paper_pd   # the paper's eq. 23
   landing_modification: true
-  duration: 2.0          # [s]: both variants fall later (2.6 s with, 3.8 s without)
+  duration: 2.0          # [s]: both variants fall later (2.3 s with, 3.8 s without)
   snapshots: 4
   gif_frames: 0
