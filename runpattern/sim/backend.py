@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from runpattern.robot.masses import check_link_masses
 from runpattern.robot.model import body_rotation_in_root_link
 
+from .contact import FootContact
 from .rotor_inertia import GearedRotor, geared_rotors
 
 if TYPE_CHECKING:
@@ -80,12 +81,14 @@ class SimSettings:
         lateral_friction: Friction coefficient of the ground plane (dimensionless).
         solver_iterations: Constraint-solver iterations per step.
         gravity_m_s2: Magnitude of gravity in [m/s^2], along −z.
+        foot_contact: Contact parameters of the feet (:mod:`runpattern.sim.contact`).
     """
 
     dt_s: float = DEFAULT_DT_S
     lateral_friction: float = DEFAULT_LATERAL_FRICTION
     solver_iterations: int = DEFAULT_SOLVER_ITERATIONS
     gravity_m_s2: float = STANDARD_GRAVITY_M_S2
+    foot_contact: FootContact = field(default_factory=FootContact)
 
 
 @dataclass(frozen=True)
