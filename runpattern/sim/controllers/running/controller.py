@@ -3,14 +3,16 @@
 Not the paper's controller (that is :mod:`..paper.pd`, joint PD on the IK
 references, eq. 23), but one built from the paper's own laws that runs the
 HRP1-class robot at 3.3 m/s in pybullet. It puts together the parts of this
-package: event-driven phases (:mod:`.phases`), the stance leg in force control
-on the paper's force sinusoid with trunk attitude by foot moments
-(:mod:`.stance`), foot placement by eq. 14 and the lateral law on the measured
+package: event-driven phases (:mod:`.phases`, advanced by :mod:`.leg_events`),
+the stance leg in force control on the paper's force sinusoid with trunk
+attitude by foot moments (:mod:`.stance`), foot placement by eq. 14 and the lateral law on the measured
 CoM (:mod:`.placement`), the swing leg on a path relative to the pelvis
 (:mod:`.swing`), the arms by eq. 24 (:mod:`.arms`), each joint's gravity of the
 links beyond it, and the compensation of the rotor inertia the simulator
-models (``armature_scale``). Before the pattern's start time both legs track
-the IK references by PD with the planned force split by the lever rule.
+models (``armature_scale``), with the landing leg handed over from holding its
+sole (:mod:`.landing`). Before the pattern's start time both legs track the IK
+references by PD with the planned force split by the lever rule
+(:mod:`.double_support`).
 docs/controller.md, "The stabilised running controller", says what each part
 was measured to be worth; every part is switchable through
 :class:`~.options.StabilisedOptions`.
@@ -34,10 +36,13 @@ from runpattern.side import SIDES, Side
 from ...backend import BaseState, FootContacts
 from ..base import Controller, JointReferences
 from ..gains import PDGain
+from .double_support import DoubleSupport
 from .estimate import MeasuredState, StateEstimator
+from .landing import LandingHold
+from .leg_events import LegEvents
 from .options import StabilisedGains, StabilisedOptions
-from .phases import LegMode, LegPhases, TouchdownDetector
-from .placement import GROUND_HEIGHT_M, PlacementPlanner, predict_touchdown
+from .phases import LegPhases
+from .placement import PlacementPlanner, predict_touchdown
 from .stance import (
     attitude_moment_Nm,
     pendulum_wrench,
@@ -47,7 +52,7 @@ from .stance import (
     vertical_force_N,
 )
 from .stance_force import StanceWrench, joint_torques_from_wrench
-from .swing import SOLE_PRESS_M, SwingLeg, SwingSettings, SwingTarget, swing_target
+from .swing import SwingLeg, SwingTarget, swing_origin, swing_target
 from .upper_body import UpperBodyLimits, build_upper_body
 
 __all__ = [
@@ -181,9 +186,28 @@ class StabilisedController(Controller):
             self._kv,
         )
         self.phases = LegPhases()
-        self._detectors = tuple(TouchdownDetector() for _ in SIDES)
-        self._holds = [np.zeros(3) for _ in SIDES]
-        self._hold_since_s = [0.0 for _ in SIDES]
+        self._landing = LandingHold(self.options.touchdown_vertical_speed_m_s)
+        self._leg_events = LegEvents(
+            self.phases,
+            self._swings,
+            self._landing,
+            self._legs,
+            self.solution.problem.support_time_s,
+            self.options.liftoff_lead_s,
+            self.options.touchdown_window_s,
+            self.options.swing_relative_to_pelvis,
+        )
+        self._double_support = DoubleSupport(
+            self.pattern,
+            self._q_ref,
+            self._dq_ref,
+            self._kp,
+            self._kv,
+            self._legs,
+            self._mass_kg,
+            self.solution.problem.gravity_m_s2,
+            dt_s,
+        )
         self._planner = PlacementPlanner(
             self.solution,
             self._offset_m,
@@ -193,21 +217,7 @@ class StabilisedController(Controller):
         )
 
     def _make_swing(self, indices: NDArray[np.int64], ik: LegIK) -> SwingLeg:
-        o = self.options
-        clearance = o.swing_clearance_m
-        if clearance is None:
-            clearance = self.solution.problem.swing_height_m
-        settings = SwingSettings(
-            clearance_m=clearance,
-            descent_s=o.swing_descent_s,
-            approach_s=o.touchdown_approach_s,
-            touchdown_vertical_speed_m_s=o.touchdown_vertical_speed_m_s,
-            min_horizon_s=o.min_swing_horizon_s,
-            relative_to_pelvis=o.swing_relative_to_pelvis,
-            match_velocity=o.swing_velocity_matching,
-            gain_ramp_s=o.gain_ramp_s,
-            lift_speed_m_s=o.lift_speed_m_s,
-        )
+        settings = self.options.swing_settings(self.solution.problem.swing_height_m)
         return SwingLeg(
             ik,
             settings,
@@ -232,76 +242,16 @@ class StabilisedController(Controller):
         tau = np.zeros(len(self._names))
         start_s = self.solution.problem.start_time_s
         if t < start_s - 0.5 * self._dt_s:
-            self._double_support(t, state, q, dq, tau)
+            self._double_support.torques(t, state, q, dq, tau)
         else:
             if not self.phases.started:
-                self._begin_running(t, state, q)
-            self._update_phases(t, state, q, contacts)
+                self._leg_events.begin_running(t, state, q)
+            self._leg_events.update(t, state, q, contacts)
             self._single_support(t, state, q, dq, tau)
         tau[self._others] = self._upper_body.torques(
             t, state, q, dq, self._legs, self._kp, self._kv, self.phases.started
         )
         return tau
-
-    # ------------------------------------------------------------------ phases
-
-    def _begin_running(self, t: float, state: MeasuredState, q: FloatArray) -> None:
-        """The pattern's first support (right foot) is half over at the start time."""
-        self.phases.started = True
-        self.phases.modes[Side.RIGHT] = LegMode.STANCE
-        self.phases.touchdown_s[Side.RIGHT] = t - 0.5 * self.solution.problem.support_time_s
-        self._lift(Side.LEFT, t, state, q)
-
-    def _update_phases(
-        self, t: float, state: MeasuredState, q: FloatArray, contacts: FootContacts
-    ) -> None:
-        phases = self.phases
-        support_s = self.solution.problem.support_time_s - self.options.liftoff_lead_s
-        for side in SIDES:
-            if phases.in_stance(side) and phases.time_since_touchdown_s(side, t) >= support_s:
-                self._lift(side, t, state, q)
-        readings = (contacts.left, contacts.right)
-        for side in SIDES:
-            if phases.in_stance(side):
-                continue
-            swing = self._swings[side.index]
-            touchdown_s = self._detectors[side.index].update(
-                t,
-                readings[side.index],
-                t - swing.liftoff_s,
-                swing.time_to_touchdown_s,
-                self.options.touchdown_window_s,
-            )
-            if touchdown_s is not None:
-                self._touch_down(side, touchdown_s, t, state, q)
-
-    def _lift(self, side: Side, t: float, state: MeasuredState, q: FloatArray) -> None:
-        leg = side.index
-        origin, origin_velocity = self._swing_origin(state)
-        self._swings[leg].lift_off(
-            t,
-            state.sole_position_in_world[leg],
-            state.sole_velocity_in_world[leg],
-            origin,
-            origin_velocity,
-            q[self._legs[leg]],
-        )
-        self._detectors[leg].reset()
-        self.phases.lift(side, t)
-
-    def _touch_down(
-        self, side: Side, touchdown_s: float, t: float, state: MeasuredState, q: FloatArray
-    ) -> None:
-        """A touchdown confirmed at t [s]: the stance clock starts at the contact's start."""
-        self.phases.touch_down(side, touchdown_s)
-        leg = side.index
-        origin, _ = self._swing_origin(state)
-        # Continuous with the swing reference (matched to the ground: at rest in the world).
-        self._holds[leg] = self._swings[leg].sole_reference_in_world(origin)
-        self._hold_since_s[leg] = t
-        if self.phases.in_stance(side.other):
-            self._lift(side.other, t, state, q)
-        self.phases.events.append((touchdown_s, side.value, "touchdown"))
 
     # ------------------------------------------------------------------ legs
 
@@ -355,7 +305,16 @@ class StabilisedController(Controller):
                 tau[indices] += slip_damping_torques_Nm(state, leg, dq[indices], damping)
                 if o.landing_hold and ramps[side] < 1.0:
                     # The landing leg hands over from holding its sole on the ground.
-                    hold = self._hold_torques(leg, t, state, q, dq)
+                    hold = self._landing.torques(
+                        leg,
+                        self._swings[leg],
+                        self._iks[leg].chain.sole_rotation_in_body,
+                        t,
+                        self._dt_s,
+                        state,
+                        q[indices],
+                        dq[indices],
+                    )
                     tau[indices] = ramps[side] * tau[indices] + (1.0 - ramps[side]) * hold
             else:
                 tau[indices] = self._swing_torques(side, t, state, q, dq, acceleration_in_world)
@@ -375,41 +334,11 @@ class StabilisedController(Controller):
             state, leg, armature, base_acceleration_in_world, sole_acceleration_in_world
         )
 
-    def _double_support(
-        self, t: float, state: MeasuredState, q: FloatArray, dq: FloatArray, tau: FloatArray
-    ) -> None:
-        """Both feet down: joint PD on the references plus the planned ground force.
-
-        The joints track the IK references (eq. 23), which gives the closed chain of
-        two planted legs stiffness in its internal motions, and the feedforward
-        −Jᵀ·W carries the pattern's force M(g + a_ref), split between the feet by
-        the lever rule on the planned CoM.
-        """
-        k = min(round(t / self._dt_s), self._q_ref.shape[0] - 1)
-        j = min(round(t / self.pattern.dt_s), self.pattern.n_samples - 1)
-        gravity = np.array([0.0, 0.0, self.solution.problem.gravity_m_s2])
-        total = self._mass_kg * (self.pattern.mass_acceleration_in_world[j] + gravity)
-        y_left, y_right = state.sole_position_in_world[:, 1]
-        com_y = self.pattern.mass_position_in_world[j, 1]
-        left = float(np.clip((com_y - y_right) / (y_left - y_right), 0.0, 1.0))
-        for side, share in ((Side.LEFT, left), (Side.RIGHT, 1.0 - left)):
-            leg = side.index
-            indices = self._legs[leg]
-            wrench = np.concatenate((share * total, np.zeros(3)))
-            tau[indices] = (
-                self._kp[indices] * (self._q_ref[k, indices] - q[indices])
-                + self._kv[indices] * (self._dq_ref[k, indices] - dq[indices])
-                + joint_torques_from_wrench(state.leg_jacobians[leg], wrench)
-                + state.gravity_torques_Nm[indices]
-            )
-
     # ------------------------------------------------------------------ swing
 
     def _swing_origin(self, state: MeasuredState) -> tuple[FloatArray, FloatArray]:
         """Planning origin and its velocity: the measured pelvis, or the world origin."""
-        if self.options.swing_relative_to_pelvis:
-            return state.base_position_in_world, state.base_velocity_in_world
-        return np.zeros(3), np.zeros(3)
+        return swing_origin(state, self.options.swing_relative_to_pelvis)
 
     def _swing_target(self, side: Side, t: float, state: MeasuredState) -> SwingTarget:
         liftoff_s = (self._swings[0].liftoff_s, self._swings[1].liftoff_s)
@@ -454,29 +383,6 @@ class StabilisedController(Controller):
             q[indices],
             dq[indices],
             feedforward,
-        )
-
-    def _hold_torques(
-        self, leg: int, t: float, state: MeasuredState, q: FloatArray, dq: FloatArray
-    ) -> FloatArray:
-        """Swing PD holding a landed sole where it touched down (world-fixed), pressing it.
-
-        The held point goes on down at the touchdown speed to SOLE_PRESS_M below the
-        ground, so the leg keeps the sole loaded while the stance force ramps in.
-        """
-        indices = self._legs[leg]
-        hold = self._holds[leg].copy()
-        depth = self.options.touchdown_vertical_speed_m_s * (t - self._hold_since_s[leg])
-        hold[2] = max(hold[2] - depth, GROUND_HEIGHT_M - SOLE_PRESS_M)
-        return self._swings[leg].torques(
-            t,
-            self._dt_s,
-            hold,
-            self._iks[leg].chain.sole_rotation_in_body,
-            state.base_position_in_world,
-            state.base_rotation_in_world,
-            q[indices],
-            dq[indices],
         )
 
     # ------------------------------------------------------------------ diagnostics

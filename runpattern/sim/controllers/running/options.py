@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from ...backend import DEFAULT_LATERAL_FRICTION
 from .stance_force import SoleLimits
+from .swing import SwingSettings
 
 __all__ = [
     "ArmSwingMode",
@@ -152,4 +153,21 @@ class StabilisedOptions:
             half_width_m=self.sole_margin * self.sole_half_width_m,
             friction_coefficient=self.friction_margin * self.friction_coefficient,
             torsion_radius_m=self.torsion_radius_m,
+        )
+
+    def swing_settings(self, swing_height_m: float) -> SwingSettings:
+        """The swing legs' settings; ``swing_height_m`` [m] is the clearance when unset."""
+        clearance = self.swing_clearance_m
+        if clearance is None:
+            clearance = swing_height_m
+        return SwingSettings(
+            clearance_m=clearance,
+            descent_s=self.swing_descent_s,
+            approach_s=self.touchdown_approach_s,
+            touchdown_vertical_speed_m_s=self.touchdown_vertical_speed_m_s,
+            min_horizon_s=self.min_swing_horizon_s,
+            relative_to_pelvis=self.swing_relative_to_pelvis,
+            match_velocity=self.swing_velocity_matching,
+            gain_ramp_s=self.gain_ramp_s,
+            lift_speed_m_s=self.lift_speed_m_s,
         )

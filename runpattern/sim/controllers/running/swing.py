@@ -23,10 +23,18 @@ from numpy.typing import NDArray
 from runpattern.errors import ReachError
 from runpattern.kinematics.leg_ik import LegIK, axes_meet
 
+from .estimate import MeasuredState
 from .placement import TouchdownPrediction
 from .swing_planner import HermitePoint, advance
 
-__all__ = ["SOLE_PRESS_M", "SwingLeg", "SwingSettings", "SwingTarget", "swing_target"]
+__all__ = [
+    "SOLE_PRESS_M",
+    "SwingLeg",
+    "SwingSettings",
+    "SwingTarget",
+    "swing_origin",
+    "swing_target",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -294,6 +302,19 @@ class SwingLeg:
             except ReachError:
                 target = self._hip_in_body + REACH_SHRINK * (target - self._hip_in_body)
         return self._q_ref.copy()
+
+
+def swing_origin(state: MeasuredState, relative_to_pelvis: bool) -> tuple[FloatArray, FloatArray]:
+    """The swing's planning origin (3,) in [m] and its velocity (3,) in [m/s], in the world.
+
+    Args:
+        state: The measured state.
+        relative_to_pelvis: Whether the swing is planned relative to the pelvis: the
+            origin is then the measured pelvis, else the world origin.
+    """
+    if relative_to_pelvis:
+        return state.base_position_in_world, state.base_velocity_in_world
+    return np.zeros(3), np.zeros(3)
 
 
 def swing_target(
