@@ -5,8 +5,8 @@ references, eq. 23), but one built from the paper's own laws that runs the
 HRP1-class robot at 3.3 m/s in pybullet. It puts together the parts of this
 package: event-driven phases (:mod:`.phases`, advanced by :mod:`.leg_events`),
 the stance leg in force control on the paper's force sinusoid with trunk
-attitude by foot moments (:mod:`.stance`), foot placement by eq. 14 and the lateral law on the measured
-CoM (:mod:`.placement`), the swing leg on a path relative to the pelvis
+attitude by foot moments (:mod:`.stance`), foot placement by eq. 14 and the
+lateral law on the measured CoM (:mod:`.placement`), the swing leg on a path relative to the pelvis
 (:mod:`.swing`), the arms by eq. 24 (:mod:`.arms`), each joint's gravity of the
 links beyond it, and the compensation of the rotor inertia the simulator
 models (``armature_scale``), with the landing leg handed over from holding its
