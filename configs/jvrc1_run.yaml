@@ -11,7 +11,7 @@ gait:
   flight_time: 0.12      # T_flight [s]
   leg_length: 0.54       # l0 [m]
   step_eigenvalue: 0.0   # deadbeat foot placement; the gain is computed
-  arm_swing_gain: -0.6   # k_arm (eq. 24)
+  arm_swing_gain: -0.4   # k_arm (eq. 24): peak heading 6.1 deg here; -0.6 gives 12.2, -0.2 falls, -0.8 13.8 (runpattern sweep --vary gait.arm_swing_gain=...)
   step_width: 0.192      # JVRC-1 foot spacing [m]
   swing_height: 0.08     # [m]
 pattern:
