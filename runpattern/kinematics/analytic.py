@@ -112,10 +112,16 @@ def subproblem_2(
         return [], float(np.sqrt(-gamma_sq) * np.linalg.norm(normal))
     gammas = (0.0,) if gamma_sq <= 0.0 else (np.sqrt(gamma_sq), -np.sqrt(gamma_sq))
     solutions = []
+    smallest_sq = _ON_AXIS_M**2
     for gamma in gammas:
         z = alpha * axis_1 + beta * axis_2 + gamma * normal
-        theta_2 = subproblem_1(axis_2, np.zeros(3), u, z)
-        theta_1 = subproblem_1(axis_1, np.zeros(3), z, v)
+        # Subproblem 1 about axes through ``meet`` (u, z and v are already levers).
+        theta_2, u_sq, z_sq = _turn_angle(axis_2, u, z)
+        if min(u_sq, z_sq) < smallest_sq:
+            theta_2 = 0.0
+        theta_1, z_sq, v_sq = _turn_angle(axis_1, z, v)
+        if min(z_sq, v_sq) < smallest_sq:
+            theta_1 = 0.0
         solutions.append((theta_1, theta_2))
     return solutions, 0.0
 
@@ -168,6 +174,8 @@ class AnalyticLegIK(LegIK):
         self._skew = [_skew(axis) for axis in chain.axes_in_body]
         self._skew_sq = [k @ k for k in self._skew]
         self._across_axis_3 = _perpendicular(chain.axes_in_body[2])
+        # Per-joint points as a tuple: indexing it per step is cheaper than the (6, 3) array.
+        self._joint_points = tuple(np.array(p, dtype=float) for p in chain.points_in_body)
 
     @staticmethod
     def _meeting_points(chain: LegChain) -> tuple[FloatArray, FloatArray] | None:
@@ -201,7 +209,7 @@ class AnalyticLegIK(LegIK):
         knee = self._knee(g_rot, g_trans, reference_rad, time_s)
         ankle = self._ankle(g_rot, g_trans, knee, reference_rad, time_s)
         hip = self._hip(g_rot, g_trans, knee, ankle, reference_rad, time_s)
-        angles = np.array([*hip, knee, *ankle])
+        angles = (*hip, knee, *ankle)
         return np.array([_wrap_near(a, r) for a, r in zip(angles, reference_rad, strict=True)])
 
     def _displacement(
@@ -213,7 +221,7 @@ class AnalyticLegIK(LegIK):
 
     def _screw(self, index: int, angle: float, point: FloatArray) -> FloatArray:
         """exp(ξ_index · angle) applied to a point."""
-        lever = point - self.chain.points_in_body[index]
+        lever = point - self._joint_points[index]
         return (
             point
             + math.sin(angle) * (self._skew[index] @ lever)
