@@ -121,7 +121,12 @@ class StateEstimator:
         self, base: BaseState, q_rad: FloatArray, dq_rad_s: FloatArray
     ) -> tuple[FloatArray, FloatArray]:
         """Pinocchio (q, v) of a measured state."""
-        rotation = rotation_from_xyzw(base.orientation_xyzw)
+        return self._configuration(base, q_rad, dq_rad_s, rotation_from_xyzw(base.orientation_xyzw))
+
+    def _configuration(
+        self, base: BaseState, q_rad: FloatArray, dq_rad_s: FloatArray, rotation: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`configuration` with the base rotation (3, 3) already computed."""
         q = self._q.copy()
         q[:3] = base.position_in_world
         q[3:7] = base.orientation_xyzw
@@ -139,7 +144,8 @@ class StateEstimator:
     def measure(self, base: BaseState, q_rad: FloatArray, dq_rad_s: FloatArray) -> MeasuredState:
         """Run the kinematics once and collect the controller's quantities."""
         pin, model, data = self._pin, self.robot.model, self._data
-        q, v = self.configuration(base, q_rad, dq_rad_s)
+        rotation = rotation_from_xyzw(base.orientation_xyzw)
+        q, v = self._configuration(base, q_rad, dq_rad_s, rotation)
         # Kinematics to the acceleration level at zero acceleration: data.a is then J̇·v.
         com = np.array(
             pin.centerOfMass(model, data, q, v, self._zero_acceleration, False), dtype=float
@@ -147,32 +153,37 @@ class StateEstimator:
         com_velocity = np.array(data.vcom[0], dtype=float)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        positions, rotations, velocities, jacobians, bases, drifts = [], [], [], [], [], []
+        n_sides = len(self._sole_ids)
+        positions = np.empty((n_sides, 3))
+        rotations = np.empty((n_sides, 3, 3))
+        velocities = np.empty((n_sides, 3))
+        jacobians = np.empty((n_sides, 6, len(self._leg_columns[0])))
+        bases = np.empty((n_sides, 6, BASE_NV))
+        drifts = np.empty((n_sides, 6))
         world = pin.LOCAL_WORLD_ALIGNED
-        for frame, columns in zip(self._sole_ids, self._leg_columns, strict=True):
+        for row, (frame, columns) in enumerate(zip(self._sole_ids, self._leg_columns, strict=True)):
             jacobian = pin.getFrameJacobian(model, data, frame, world)
-            positions.append(np.array(data.oMf[frame].translation))
-            rotations.append(np.array(data.oMf[frame].rotation))
-            velocities.append(jacobian[:3] @ v)
-            jacobians.append(jacobian[:, columns])
-            bases.append(jacobian[:, :BASE_NV])
-            drifts.append(
-                np.array(pin.getFrameClassicalAcceleration(model, data, frame, world).vector)
-            )
+            placement = data.oMf[frame]
+            positions[row] = placement.translation
+            rotations[row] = placement.rotation
+            velocities[row] = jacobian[:3] @ v
+            jacobians[row] = jacobian[:, columns]
+            bases[row] = jacobian[:, :BASE_NV]
+            drifts[row] = pin.getFrameClassicalAcceleration(model, data, frame, world).vector
         gravity = np.asarray(pin.computeGeneralizedGravity(model, data, q), dtype=float)
         return MeasuredState(
             base_position_in_world=np.asarray(base.position_in_world, dtype=float),
-            base_rotation_in_world=rotation_from_xyzw(base.orientation_xyzw),
+            base_rotation_in_world=rotation,
             base_velocity_in_world=np.asarray(base.linear_velocity_in_world, dtype=float),
             base_rpy_rad=np.asarray(base.rpy_rad, dtype=float),
             base_angular_velocity_in_world=np.asarray(base.angular_velocity_in_world, dtype=float),
             com_in_world=com,
             mass_velocity_in_world=com_velocity,
-            sole_position_in_world=np.array(positions),
-            sole_rotation_in_world=np.array(rotations),
-            sole_velocity_in_world=np.array(velocities),
-            leg_jacobians=np.array(jacobians),
-            base_jacobians=np.array(bases),
-            sole_drift_acceleration_in_world=np.array(drifts),
+            sole_position_in_world=positions,
+            sole_rotation_in_world=rotations,
+            sole_velocity_in_world=velocities,
+            leg_jacobians=jacobians,
+            base_jacobians=bases,
+            sole_drift_acceleration_in_world=drifts,
             gravity_torques_Nm=gravity[BASE_NV + self.to_model],
         )
