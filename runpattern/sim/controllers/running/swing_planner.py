@@ -72,23 +72,28 @@ def hermite(
     u = time_s / T
     p0, v0 = np.asarray(start_m, dtype=float), np.asarray(start_velocity_m_s, dtype=float)
     p1, v1 = np.asarray(end_m, dtype=float), np.asarray(end_velocity_m_s, dtype=float)
-    position = (
-        (2 * u**3 - 3 * u**2 + 1) * p0
-        + (u**3 - 2 * u**2 + u) * T * v0
-        + (-2 * u**3 + 3 * u**2) * p1
-        + (u**3 - u**2) * T * v1
+    # The basis weights as plain floats, then the same sums per component as numpy
+    # would make (elementwise, left to right), without numpy's per-operation overhead.
+    u_2, u_3 = u**2, u**3
+    h00, h10_T, h01, h11_T = (
+        2 * u_3 - 3 * u_2 + 1,
+        (u_3 - 2 * u_2 + u) * T,
+        -2 * u_3 + 3 * u_2,
+        (u_3 - u_2) * T,
     )
-    velocity = (
-        (6 * u**2 - 6 * u) * p0 / T
-        + (3 * u**2 - 4 * u + 1) * v0
-        + (-6 * u**2 + 6 * u) * p1 / T
-        + (3 * u**2 - 2 * u) * v1
-    )
-    acceleration = (
-        (12 * u - 6) * p0 / T**2
-        + (6 * u - 4) * v0 / T
-        + (-12 * u + 6) * p1 / T**2
-        + (6 * u - 2) * v1 / T
+    d00, d10, d01, d11 = 6 * u_2 - 6 * u, 3 * u_2 - 4 * u + 1, -6 * u_2 + 6 * u, 3 * u_2 - 2 * u
+    a00, a10, a01, a11 = 12 * u - 6, 6 * u - 4, -12 * u + 6, 6 * u - 2
+    T_2 = T**2
+    if not (p0.ndim == 1 and p0.shape == v0.shape == p1.shape == v1.shape):
+        position = h00 * p0 + h10_T * v0 + h01 * p1 + h11_T * v1
+        velocity = d00 * p0 / T + d10 * v0 + d01 * p1 / T + d11 * v1
+        acceleration = a00 * p0 / T_2 + a10 * v0 / T + a01 * p1 / T_2 + a11 * v1 / T
+        return HermitePoint(position, velocity, acceleration)
+    rows = list(zip(p0.tolist(), v0.tolist(), p1.tolist(), v1.tolist(), strict=True))
+    position = np.array([h00 * a + h10_T * b + h01 * c + h11_T * d for a, b, c, d in rows])
+    velocity = np.array([d00 * a / T + d10 * b + d01 * c / T + d11 * d for a, b, c, d in rows])
+    acceleration = np.array(
+        [a00 * a / T_2 + a10 * b / T + a01 * c / T_2 + a11 * d / T for a, b, c, d in rows]
     )
     return HermitePoint(position, velocity, acceleration)
 
