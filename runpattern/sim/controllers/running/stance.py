@@ -92,7 +92,7 @@ def pendulum_wrench(
     if tilt_remainder:
         force = force + tilt_for_moment(remainder, lever)
     force = clip_to_friction_cone(force, limits.friction_coefficient)
-    made = foot_moment + np.cross(sole - state.com_in_world, force)
+    made = foot_moment + _cross(sole - state.com_in_world, force)
     return StanceWrench(force, foot_moment, moment_Nm - made)
 
 
