@@ -20,6 +20,7 @@ follow from the rotation and are not controlled.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -161,5 +162,9 @@ class ArmSwingTable:
         """dθ/dx in [rad/m] of the tabulated angle at a wrist displacement; 0 beyond the reach."""
         if not self.displacement_m[0] <= wrist_x_m <= self.displacement_m[-1]:
             return 0.0
-        slope = np.gradient(self.angle_rad_table, self.displacement_m)
-        return float(np.interp(wrist_x_m, self.displacement_m, slope))
+        return float(np.interp(wrist_x_m, self.displacement_m, self._slope_rad_per_m))
+
+    @cached_property
+    def _slope_rad_per_m(self) -> FloatArray:
+        """dθ/dx of the table (k,) in [rad/m], computed once (the controller asks every step)."""
+        return np.asarray(np.gradient(self.angle_rad_table, self.displacement_m), dtype=float)
