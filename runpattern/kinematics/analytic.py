@@ -26,6 +26,7 @@ once (numpy over the samples, no Python loop); it gives the per-sample
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -100,15 +101,38 @@ def subproblem_2(
         The (up to two) solutions, and the shortfall in [m]: 0 when solvable, else
         how far the nearest reachable point is from q.
     """
+    return _subproblem_2(_AxisPair.of(axis_1, axis_2), meet, p, q)
+
+
+@dataclass(frozen=True)
+class _AxisPair:
+    """Two unit axes and what :func:`subproblem_2` needs of them alone, computed once."""
+
+    axis_1: FloatArray
+    axis_2: FloatArray
+    cos_12: float
+    normal: FloatArray
+    normal_sq: float
+
+    @classmethod
+    def of(cls, axis_1: FloatArray, axis_2: FloatArray) -> _AxisPair:
+        normal = _cross(axis_1, axis_2)
+        return cls(axis_1, axis_2, float(axis_1 @ axis_2), normal, float(normal @ normal))
+
+
+def _subproblem_2(
+    axes: _AxisPair, meet: FloatArray, p: FloatArray, q: FloatArray
+) -> tuple[list[tuple[float, float]], float]:
+    """:func:`subproblem_2` with the axes' own quantities precomputed."""
+    axis_1, axis_2, cos_12, normal = axes.axis_1, axes.axis_2, axes.cos_12, axes.normal
     u = p - meet
     v = q - meet
-    cos_12 = float(axis_1 @ axis_2)
     denominator = cos_12**2 - 1.0
-    alpha = (cos_12 * (axis_2 @ u) - axis_1 @ v) / denominator
-    beta = (cos_12 * (axis_1 @ v) - axis_2 @ u) / denominator
-    normal = _cross(axis_1, axis_2)
-    gamma_sq = (u @ u - alpha**2 - beta**2 - 2.0 * alpha * beta * cos_12) / (normal @ normal)
-    if gamma_sq < -_ROUNDOFF * max(1.0, float(u @ u)):
+    axis_2_u, axis_1_v, u_sq = axis_2 @ u, axis_1 @ v, u @ u
+    alpha = (cos_12 * axis_2_u - axis_1_v) / denominator
+    beta = (cos_12 * axis_1_v - axis_2_u) / denominator
+    gamma_sq = (u_sq - alpha**2 - beta**2 - 2.0 * alpha * beta * cos_12) / axes.normal_sq
+    if gamma_sq < -_ROUNDOFF * max(1.0, float(u_sq)):
         return [], float(np.sqrt(-gamma_sq) * np.linalg.norm(normal))
     gammas = (0.0,) if gamma_sq <= 0.0 else (np.sqrt(gamma_sq), -np.sqrt(gamma_sq))
     solutions = []
@@ -116,11 +140,11 @@ def subproblem_2(
     for gamma in gammas:
         z = alpha * axis_1 + beta * axis_2 + gamma * normal
         # Subproblem 1 about axes through ``meet`` (u, z and v are already levers).
-        theta_2, u_sq, z_sq = _turn_angle(axis_2, u, z)
-        if min(u_sq, z_sq) < smallest_sq:
+        theta_2, u_across_sq, z_across_sq = _turn_angle(axis_2, u, z)
+        if min(u_across_sq, z_across_sq) < smallest_sq:
             theta_2 = 0.0
-        theta_1, z_sq, v_sq = _turn_angle(axis_1, z, v)
-        if min(z_sq, v_sq) < smallest_sq:
+        theta_1, z_across_sq, v_across_sq = _turn_angle(axis_1, z, v)
+        if min(z_across_sq, v_across_sq) < smallest_sq:
             theta_1 = 0.0
         solutions.append((theta_1, theta_2))
     return solutions, 0.0
@@ -176,6 +200,9 @@ class AnalyticLegIK(LegIK):
         self._across_axis_3 = _perpendicular(chain.axes_in_body[2])
         # Per-joint points as a tuple: indexing it per step is cheaper than the (6, 3) array.
         self._joint_points = tuple(np.array(p, dtype=float) for p in chain.points_in_body)
+        # Ankle: roll then pitch (solutions are (−θ₆, −θ₅)); hip: yaw then roll.
+        self._ankle_axes = _AxisPair.of(chain.axes_in_body[5], chain.axes_in_body[4])
+        self._hip_axes = _AxisPair.of(chain.axes_in_body[0], chain.axes_in_body[1])
 
     @staticmethod
     def _meeting_points(chain: LegChain) -> tuple[FloatArray, FloatArray] | None:
@@ -254,12 +281,8 @@ class AnalyticLegIK(LegIK):
     ) -> tuple[float, float]:
         hip_seen_from_sole = g_rot.T @ (self.hip_in_body - g_trans)
         hip_after_knee = self._screw(3, -knee, self.hip_in_body)
-        solutions, shortfall = subproblem_2(
-            self.chain.axes_in_body[5],
-            self.chain.axes_in_body[4],
-            self.ankle_in_body,
-            hip_after_knee,
-            hip_seen_from_sole,
+        solutions, shortfall = _subproblem_2(
+            self._ankle_axes, self.ankle_in_body, hip_after_knee, hip_seen_from_sole
         )
         if not solutions:
             raise ReachError(time_s, self.chain.limb, shortfall, "ankle orientation")
@@ -287,8 +310,8 @@ class AnalyticLegIK(LegIK):
             return g_rot @ moved + g_trans
 
         on_axis_3 = hip + axes[2]
-        solutions, shortfall = subproblem_2(
-            axes[0], axes[1], hip, on_axis_3, hip_rotation(on_axis_3)
+        solutions, shortfall = _subproblem_2(
+            self._hip_axes, hip, on_axis_3, hip_rotation(on_axis_3)
         )
         if not solutions:
             raise ReachError(time_s, self.chain.limb, shortfall, "hip orientation")
