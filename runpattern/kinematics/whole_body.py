@@ -189,9 +189,7 @@ class WholeBodyKinematics:
         """
         time_s = pattern.time_s
         n_samples = pattern.n_samples
-        com_target = pattern.mass_position_in_world.copy()
-        com_target[:, 2] += self.robot.description.pendulum.height_offset_m
-        angles = np.tile(self.nominal_rad, (n_samples, 1))
+        com_target, angles = self._start(pattern)
         self._swing_arms(pattern, angles)
         feet = (pattern.left_foot_position_in_world, pattern.right_foot_position_in_world)
         base_guess = com_target - self._neutral_com_offset()
@@ -251,9 +249,7 @@ class WholeBodyKinematics:
         """
         self._sensitivity = np.eye(3)
         time_s = pattern.time_s
-        com_target = pattern.mass_position_in_world.copy()
-        com_target[:, 2] += self.robot.description.pendulum.height_offset_m
-        angles = np.tile(self.nominal_rad, (pattern.n_samples, 1))
+        com_target, angles = self._start(pattern)
         self._swing_arms(pattern, angles)
         feet = (pattern.left_foot_position_in_world, pattern.right_foot_position_in_world)
         base = np.empty((pattern.n_samples, 3))
@@ -282,6 +278,12 @@ class WholeBodyKinematics:
             angles[list(leg.chain.joint_indices)] = leg.chain.seed_rad
         q = self.robot.q_from(np.zeros(3), IDENTITY_QUATERNION_XYZW, angles)
         return self.robot.com_in_world(q)
+
+    def _start(self, pattern: Pattern) -> tuple[FloatArray, FloatArray]:
+        """The whole-body CoM targets (N, 3) [m] and every sample at the held angles (N, n)."""
+        com_target = pattern.mass_position_in_world.copy()
+        com_target[:, 2] += self.robot.description.pendulum.height_offset_m
+        return com_target, np.tile(self.nominal_rad, (pattern.n_samples, 1))
 
     def _swing_arms(self, pattern: Pattern, angles: FloatArray) -> None:
         if not self.arms:

@@ -273,30 +273,22 @@ def gains_from_inertia(
     gains = []
     for joint, inertia in inertia_by_joint_kgm2.items():
         role = role_by_joint[joint]
-        if joint in controller:
-            kp, kv, source = (
-                controller[joint].kp_Nm_rad,
-                controller[joint].kv_Nms_rad,
-                "robot.yaml stabilised_run joint",
-            )
-        elif role in controller:
-            kp, kv, source = (
-                controller[role].kp_Nm_rad,
-                controller[role].kv_Nms_rad,
-                "robot.yaml stabilised_run role",
-            )
-        elif joint in overrides:
-            kp, kv, source = (
-                overrides[joint].kp_Nm_rad,
-                overrides[joint].kv_Nms_rad,
-                "robot.yaml joint",
-            )
-        elif role in overrides:
-            kp, kv, source = (
-                overrides[role].kp_Nm_rad,
-                overrides[role].kv_Nms_rad,
-                "robot.yaml role",
-            )
+        # robot.yaml's gains, most specific first: the stabilised run's, then gains:.
+        given = next(
+            (
+                (table[key], source)
+                for table, key, source in (
+                    (controller, joint, "robot.yaml stabilised_run joint"),
+                    (controller, role, "robot.yaml stabilised_run role"),
+                    (overrides, joint, "robot.yaml joint"),
+                    (overrides, role, "robot.yaml role"),
+                )
+                if key in table
+            ),
+            None,
+        )
+        if given is not None:
+            kp, kv, source = given[0].kp_Nm_rad, given[0].kv_Nms_rad, given[1]
         else:
             rule = rules.get(role, FALLBACK_GAIN_RULE)
             kp = max(inertia * rule.omega_n_rad_s**2, (kp_floor or {}).get(joint, 0.0))
