@@ -2,8 +2,9 @@
 # eq. 23 PD on the IK references, the landing modification (Fig. 9), the arm swing
 # (eq. 24), with physically chosen servo gains, step and sole friction
 # (docs/faithful_mode.md, "Second attempt", gives why each value and the numbers).
-# It does NOT meet issue 14's acceptance yet: it falls (roll) near 3.5 s, at about
-# 2.2 m/s, before 20 steps at the target speed.
+# It does NOT meet issue 14's acceptance: it falls forward (trunk pitch) at 3.46 s after
+# 12 steps, 2 after the target time, at a mean 1.20 m/s; within the issue's rules it
+# cannot run on this simulator (docs/faithful_mode.md, "Third attempt").
 gravity: 9.81            # [m/s^2]
 robot: ../robots/hrp1/robot.yaml  # relative to this file
 gait:
