@@ -27,7 +27,6 @@ sim:
   # 0.15 kg·m² ankle, rotor included) is bounded here by the light feet: the
   # ankles' own inertia is 0.009-0.026 kg·m² (no rotors), kv·dt/I < 2 leaves about
   # 9 N·m·s/rad over the derived PD (`runpattern robot check`).
-  walk_ankle_kv: 8.0       # [N·m·s/rad], at full load
   # Trunk attitude feedback on the stance hips (HRP1: 5000 N·m/rad, 500 N·m·s/rad):
   # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
   walk_attitude_kp: 1000.0  # [N·m/rad]

@@ -27,7 +27,6 @@ sim:
   # 0.15 kg·m² ankle, rotor included) is bounded here by the light feet: the
   # ankles' own inertia is 0.009-0.026 kg·m² (no rotors), kv·dt/I < 2 leaves about
   # 9 N·m·s/rad over the derived PD (`runpattern robot check`).
-  walk_ankle_kv: 8.0       # [N·m·s/rad], at full load
   # Stiff stance joints, as configs/hrp1_walk.yaml, within each joint's discrete
   # bound and the coupled one (`simulate` refuses kv = 200 at hips and knees:
   # lambda_max(dt M^-1 Kv) = 3.3 > 2). TALOS still falls (see docs/robots.md).

@@ -359,11 +359,12 @@ class SimSpec(_StrictModel):
         le=MAX_KV_NMS_RAD,
         description="stabilised walk: trunk attitude damping, stance hips [N·m·s/rad]",
     )
-    walk_ankle_kv: float = Field(
+    walk_ankle_kv: float | None = Field(
         _WALK.stance_ankle_kv_Nms_rad,
         ge=0.0,
         le=MAX_KV_NMS_RAD,
-        description="stabilised walk: extra stance-ankle damping [N·m·s/rad]",
+        description="stabilised walk: extra stance-ankle damping at full load [N·m·s/rad]; "
+        "unset: derived from the body's inertia about the loaded ankle",
     )
 
     def to_settings(self) -> SimulationSettings:

@@ -226,15 +226,28 @@ class BaseState:
 
 @dataclass(frozen=True)
 class ContactReading:
-    """Ground contact of one link.
+    """Ground contact of one link (a foot: summed over the links welded to it).
+
+    What a flat foot's moment balance about its ankle needs: with the ground
+    force (F_x, F_y, F_z) on the foot acting at the centre of pressure p on the
+    ground and the ankle a at height h above it, the ankle torques on the foot
+    are τ_pitch = (p_x − a_x)·F_z + h·F_x and τ_roll = −(p_y − a_y)·F_z − h·F_y
+    (docs/controller.md, "The walking stabiliser").
 
     Attributes:
         normal_force_N: Sum of the normal forces of its contact points in [N].
         in_contact: Whether the link touches the ground at all.
+        horizontal_force_in_world_N: Sum of the friction forces (x, y) the ground
+            exerts on the link in [N], world axes; (0, 0) without contact.
+        ankle_height_m: Height in [m] above the ground plane of the joint that moves
+            the link (a foot's ankle: the origin of the last leg joint); 0 when the
+            backend does not report it.
     """
 
     normal_force_N: float
     in_contact: bool
+    horizontal_force_in_world_N: tuple[float, float] = (0.0, 0.0)
+    ankle_height_m: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -31,9 +31,19 @@ FOOT_Y_M = 0.1
 """Lateral place of each fake foot, ±y in [m] (left +)."""
 
 
-def both_feet_down(weight_N: float) -> Callable[[float], FootContacts]:
-    """Contact script: both feet on the ground at every time, each carrying half the weight."""
-    reading = ContactReading(0.5 * weight_N, True)
+def both_feet_down(
+    weight_N: float,
+    horizontal_force_in_world_N: tuple[float, float] = (0.0, 0.0),
+    ankle_height_m: float = 0.0,
+) -> Callable[[float], FootContacts]:
+    """Contact script: both feet on the ground at every time, each carrying half the weight.
+
+    Args:
+        weight_N: The weight both feet carry together in [N].
+        horizontal_force_in_world_N: Ground friction force (x, y) on each foot in [N].
+        ankle_height_m: Each ankle's height above the ground in [m].
+    """
+    reading = ContactReading(0.5 * weight_N, True, horizontal_force_in_world_N, ankle_height_m)
     contacts = FootContacts(reading, reading)
     return lambda t_s: contacts
 

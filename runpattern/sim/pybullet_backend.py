@@ -176,7 +176,9 @@ class PybulletBackend(Backend):
         self._link_index_by_name: dict[str, int] = {}
         self._foot_indices: tuple[int, int] = (0, 0)
         self._foot_groups: tuple[frozenset[int], frozenset[int]] = (frozenset(), frozenset())
-        self._contact_cache: dict[int, float] | None = None
+        # (links, the one its moving joint carries) per foot: the ankle of the foot's group.
+        self._ankle_links: tuple[int, int] = (0, 0)
+        self._contact_cache: dict[int, tuple[float, float, float]] | None = None
         self._points_cache: tuple[Any, ...] | None = None
         self._mass_kg = 0.0
         self._base_inertial_position_in_link = np.zeros(3)
@@ -360,6 +362,23 @@ class PybulletBackend(Backend):
             self._rigid_group(self._foot_indices[0]),
             self._rigid_group(self._foot_indices[1]),
         )
+        self._ankle_links = (
+            self._moving_link(self._foot_groups[0]),
+            self._moving_link(self._foot_groups[1]),
+        )
+
+    def _moving_link(self, group: frozenset[int]) -> int:
+        """The link of a welded group whose parent joint moves: its frame is on that joint.
+
+        A URDF link's frame is its parent joint's origin, so this link's frame
+        origin is the foot's ankle (the leg's last joint).
+        """
+        for index in sorted(group):
+            if index == BASE_LINK_INDEX:
+                return index  # a foot welded to the root: the root's frame
+            if self._call("getJointInfo", self._robot, index)[2] != self._p.JOINT_FIXED:
+                return index
+        return min(group)
 
     def _rigid_group(self, link_index: int) -> frozenset[int]:
         """The link and every link welded to it by fixed joints (a sole frame and its foot).
@@ -672,34 +691,62 @@ class PybulletBackend(Backend):
             self._points_cache = tuple(points)
         return self._points_cache
 
-    def _normal_force_by_link(self) -> dict[int, float]:
-        """Normal force sum [N] per robot link touching the plane, queried once per step."""
+    def _normal_force_by_link(self) -> dict[int, tuple[float, float, float]]:
+        """(normal, friction x, friction y) force sums [N] per robot link touching the plane.
+
+        Queried once per step. With the robot as body A, pybullet's lateral friction
+        forces along their directions (fields 10–13) are the forces on the robot
+        (a box pushed by 10 N sideways reads −10 N, checked in the tests).
+        """
         if self._contact_cache is None:
-            forces: dict[int, float] = {}
+            forces: dict[int, tuple[float, float, float]] = {}
             for point in self._contact_points():
                 # Fields 3 and 9: link index on body A and normal force [N].
-                forces[point[3]] = forces.get(point[3], 0.0) + float(point[9])
+                normal, fx, fy = forces.get(point[3], (0.0, 0.0, 0.0))
+                f1, d1, f2, d2 = point[10], point[11], point[12], point[13]
+                forces[point[3]] = (
+                    normal + float(point[9]),
+                    fx + f1 * d1[0] + f2 * d2[0],
+                    fy + f1 * d1[1] + f2 * d2[1],
+                )
             self._contact_cache = forces
         return self._contact_cache
 
-    def _reading(self, links: frozenset[int]) -> ContactReading:
-        """Contact reading summed over a set of link indices."""
+    def _reading(self, links: frozenset[int], ankle_link: int) -> ContactReading:
+        """Contact reading summed over a set of link indices, the ankle at ``ankle_link``."""
         forces = self._normal_force_by_link()
         touching = links & forces.keys()
+        if not touching:
+            return ContactReading(normal_force_N=0.0, in_contact=False)
+        sums = [forces[i] for i in sorted(touching)]
         return ContactReading(
-            normal_force_N=sum(forces[i] for i in touching), in_contact=bool(touching)
+            normal_force_N=sum(f[0] for f in sums),
+            in_contact=True,
+            horizontal_force_in_world_N=(sum(f[1] for f in sums), sum(f[2] for f in sums)),
+            ankle_height_m=float(self._link_frame_position(ankle_link)[2]),
         )
 
+    def _link_frame_position(self, index: int) -> FloatArray:
+        """Origin of a link's frame (3,) in [m], by pybullet index."""
+        if index == BASE_LINK_INDEX:
+            return self.base_state().position_in_world
+        state = self._call("getLinkState", self._robot, index, computeForwardKinematics=True)
+        return np.asarray(state[4], dtype=float)
+
     def contact(self, link_name: str) -> ContactReading:
-        """Ground contact of the named link."""
+        """Ground contact of the named link (ankle height: its own frame's)."""
         self._require_robot()
-        return self._reading(frozenset({self._link_index(link_name)}))
+        index = self._link_index(link_name)
+        return self._reading(frozenset({index}), index)
 
     def foot_contacts(self) -> FootContacts:
-        """Ground contact of both feet."""
+        """Ground contact of both feet, each with its ankle's height."""
         self._require_robot()
         left, right = self._foot_groups
-        return FootContacts(left=self._reading(left), right=self._reading(right))
+        left_ankle, right_ankle = self._ankle_links
+        return FootContacts(
+            left=self._reading(left, left_ankle), right=self._reading(right, right_ankle)
+        )
 
     def foot_contact_points(self) -> tuple[tuple[ContactPoint, ...], tuple[ContactPoint, ...]]:
         """Ground contact points of the (left, right) foot and the links welded to it."""
@@ -752,11 +799,7 @@ class PybulletBackend(Backend):
     def link_position_in_world(self, link_name: str) -> FloatArray:
         """Origin of the named link's frame (3,) in [m]."""
         self._require_robot()
-        index = self._link_index(link_name)
-        if index == BASE_LINK_INDEX:
-            return self.base_state().position_in_world
-        state = self._call("getLinkState", self._robot, index, computeForwardKinematics=True)
-        return np.asarray(state[4], dtype=float)
+        return self._link_frame_position(self._link_index(link_name))
 
     # -- rendering ---------------------------------------------------------------------
 

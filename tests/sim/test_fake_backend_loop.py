@@ -9,7 +9,7 @@ from runpattern.sim.backend import RobotLoadSpec
 from runpattern.sim.controllers.base import JointReferences
 from runpattern.sim.controllers.gains import PDGain
 from runpattern.sim.controllers.paper import PaperPDController
-from runpattern.sim.fake_backend import FakeBackend
+from runpattern.sim.fake_backend import FakeBackend, both_feet_down
 from runpattern.sim.falls import FallDetector, FallReason
 from runpattern.sim.loop import LoopOptions, simulate
 
@@ -112,3 +112,18 @@ def test_a_trunk_tilt_past_the_limit_is_a_fall_unless_the_run_goes_on() -> None:
         fall_detector=detector, options=LoopOptions(stop_on_fall=False),
     )  # fmt: skip
     assert kept.fall is not None and len(kept.log) == round(0.1 / DT_S)
+
+
+def test_scripted_contacts_carry_the_friction_force_and_the_ankle_height() -> None:
+    # What the walking stabiliser's CoP bound reads: 98.1 N on each foot of a 20 kg robot,
+    # a 5 N backward friction force and the ankle 0.08 m above the ground, as scripted.
+    backend = FakeBackend(mass_kg=20.0, contacts=both_feet_down(196.2, (-5.0, 0.0), 0.08))
+    contacts = backend.foot_contacts()
+    for reading in (contacts.left, contacts.right):
+        assert reading.in_contact
+        assert reading.normal_force_N == pytest.approx(98.1, abs=1e-12)  # N
+        assert reading.horizontal_force_in_world_N == (-5.0, 0.0)  # N
+        assert reading.ankle_height_m == 0.08  # m
+    # The default script: no friction, the ankle height unknown (0).
+    default = FakeBackend(mass_kg=20.0).foot_contacts().left
+    assert default.horizontal_force_in_world_N == (0.0, 0.0) and default.ankle_height_m == 0.0

@@ -54,7 +54,7 @@ from .base import Controller
 from .gains import PDGain, check_gains, gains_of_table, resolve_gains
 from .paper import PaperPDController
 from .running import StabilisedController, StabilisedGains, StabilisedOptions
-from .walking import LegJoints, WalkStabiliser
+from .walking import LegJoints, StanceBody, WalkStabiliser
 
 __all__ = [
     "ControllerInputs",
@@ -66,6 +66,7 @@ __all__ = [
     "stabilised_gains",
     "stabilised_options_for_sole",
     "uses_walk_stabiliser",
+    "walk_stance_body",
 ]
 
 
@@ -267,7 +268,35 @@ def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> 
     if not uses_walk_stabiliser(settings.kind, gait):
         return paper_pd
     sole = ankle_sole_rectangle(inputs, sole_rectangles(inputs.robot))
-    return WalkStabiliser(paper_pd, _stabilised_legs(inputs), sole, settings.walk)
+    stance_legs = _stabilised_legs(inputs)
+    body = walk_stance_body(inputs, stance_legs[0], gains)
+    return WalkStabiliser(paper_pd, stance_legs, sole, body, settings.walk)
+
+
+def walk_stance_body(
+    inputs: ControllerInputs, leg: LegJoints, gains: Mapping[str, PDGain]
+) -> StanceBody:
+    """What a loaded ankle carries: the robot's mass, its CoM over the ankle, the ankle gains.
+
+    The CoM height above the ankle is the whole-body CoM height the IK tracks (the
+    pattern's mean mass height plus ``pendulum.height_offset_m``) less the ankle
+    joint's height above the sole frame at the zero pose (the sole flat on the ground).
+    """
+    robot = inputs.robot
+    q = robot.q_from(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), robot.neutral_joint_angles_rad())
+    description = robot.description.legs[0]
+    ankle = robot.joint_axis(q, description.joint_names[-1]).origin_in_world
+    sole = robot.frame_pose(q, description.sole.name).position_in_world
+    com_height_m = float(
+        np.mean(inputs.pattern.mass_position_in_world[:, 2])
+        + robot.description.pendulum.height_offset_m
+    )
+    return StanceBody(
+        mass_kg=robot.total_mass_kg,
+        gravity_m_s2=inputs.gravity_m_s2,
+        com_height_above_ankle_m=com_height_m - float(ankle[2] - sole[2]),
+        ankle_kp_Nm_rad=(gains[leg.ankle_pitch].kp_Nm_rad, gains[leg.ankle_roll].kp_Nm_rad),
+    )
 
 
 def _stabilised_legs(inputs: ControllerInputs) -> list[LegJoints]:

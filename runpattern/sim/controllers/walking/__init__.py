@@ -1,5 +1,21 @@
 """The walking baseline's stabiliser around eq. 23 (``ControllerKind.STABILISED`` on a walk)."""
 
-from .stabiliser import LegJoints, WalkStabiliser, WalkStabiliserSettings, cop_bounded_ankle_torques
+from .stabiliser import (
+    DEFAULT_STANCE_ANKLE_DAMPING_RATIO,
+    LegJoints,
+    StanceBody,
+    WalkStabiliser,
+    WalkStabiliserSettings,
+    cop_bounded_ankle_torques,
+    loaded_ankle_damping_Nms_rad,
+)
 
-__all__ = ["LegJoints", "WalkStabiliser", "WalkStabiliserSettings", "cop_bounded_ankle_torques"]
+__all__ = [
+    "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
+    "LegJoints",
+    "StanceBody",
+    "WalkStabiliser",
+    "WalkStabiliserSettings",
+    "cop_bounded_ankle_torques",
+    "loaded_ankle_damping_Nms_rad",
+]

@@ -7,11 +7,14 @@ are added on every foot that carries at least ``min_load_N``:
 
 1. **CoP bound on the stance ankles.** A flat foot can only transmit an ankle
    moment that keeps the centre of pressure on the sole: with the ground force
-   F_z and the CoP p relative to the ankle, the foot's moment balance gives
-   τ_pitch = (p_x − a_x) F_z and τ_roll = −(p_y − a_y) F_z (the small terms of
-   the horizontal force times the ankle height are neglected). The ankle pitch
-   and roll torques are clipped to keep p at least ``cop_margin_m`` inside the
-   sole rectangle. Under the PD alone the measured ZMP reaches the toe or heel
+   (F_x, F_y, F_z) on the foot, the CoP p and the ankle a at height h above the
+   ground, the foot's moment balance gives τ_pitch = (p_x − a_x) F_z + h F_x and
+   τ_roll = −(p_y − a_y) F_z − h F_y (F_x, F_y the measured friction force in the
+   foot's axes, taken as the trunk's yaw). The ankle pitch and roll torques are
+   clipped to keep p at least ``cop_margin_m`` inside the sole rectangle. On
+   TALOS (ankle 0.107 m above the sole) h F_x / F_z reached 25 mm: without the
+   term the measured ZMP rode the heel edge while the torques implied 23 mm
+   inside it. Under the PD alone the measured ZMP reaches the toe or heel
    edge for tens of milliseconds each step (the multibody ZMP of the walking
    pattern swings about ±7 cm about the cart-table ZMP, and the poorly damped
    rocking of term 3 adds to it): the foot rocks on its edge and, with softer
@@ -28,7 +31,13 @@ are added on every foot that carries at least ``min_load_N``:
    kv = 200 N·m·s/rad; kv cannot be raised in the PD, since the swing foot's
    inertia (rotor included, about 0.15 kg·m²) bounds explicit damping to
    kv < 2 I/Δt ≈ 300 N·m·s/rad. A loaded ankle adds s·k_a (θ̇_d − θ̇) on pitch
-   and roll, applied before the CoP bound (so the bound still holds).
+   and roll, applied before the CoP bound (so the bound still holds), with
+   s = min(F_z / (m g), 1) the foot's load as a share of the weight. k_a is the
+   spec's constant, or (unset) derived from the inertia the loaded ankle drives,
+   the body's m h² about it (h the CoM height above the ankle at the nominal
+   stance): the inverted pendulum on the ankle spring, m h² θ̈ = −(k_p − m g h) θ,
+   gets the damping ratio ζ = ``stance_ankle_damping_ratio`` from
+   k_a = 2 ζ √((k_p − m g h) m h²) (:func:`loaded_ankle_damping_Nms_rad`).
 
 What each term was worth on configs/hrp1_walk.yaml (24 steps each; smallest depth of
 the measured ZMP inside the support polygon over single support, paper_pd's gains):
@@ -54,11 +63,18 @@ from ...backend import BaseState, ContactReading, FootContacts, SoleRectangle
 from ..base import Controller, JointReferences
 
 __all__ = [
+    "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
     "LegJoints",
+    "StanceBody",
     "WalkStabiliser",
     "WalkStabiliserSettings",
     "cop_bounded_ankle_torques",
+    "loaded_ankle_damping_Nms_rad",
 ]
+
+DEFAULT_STANCE_ANKLE_DAMPING_RATIO = 0.2
+"""Damping ratio ζ of the body rocking on a loaded ankle (dimensionless): HRP1's spec value
+1000 N·m·s/rad gives 0.2 on its ankle pitch (kp 1e5 N·m/rad, 117 kg, h = 0.69 m)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -73,15 +89,61 @@ class WalkStabiliserSettings:
         attitude_kp_Nm_rad: Trunk attitude stiffness on the stance hips in [N·m/rad].
         attitude_kv_Nms_rad: Trunk attitude damping on the stance hips in [N·m·s/rad].
         stance_ankle_kv_Nms_rad: Extra damping of a stance ankle at full load in
-            [N·m·s/rad], scaled by the foot's share of the load.
+            [N·m·s/rad] (the foot carrying the weight m g), scaled by its load / (m g);
+            None: derived from the loaded inertia (:func:`loaded_ankle_damping_Nms_rad`).
+        stance_ankle_damping_ratio: ζ of the derived stance-ankle damping (dimensionless).
         min_load_N: Foot load in [N] from which a foot counts as stance.
     """
 
     cop_margin_m: float = 0.02
     attitude_kp_Nm_rad: float = 5.0e3
     attitude_kv_Nms_rad: float = 500.0
-    stance_ankle_kv_Nms_rad: float = 1.0e3
+    stance_ankle_kv_Nms_rad: float | None = None
+    stance_ankle_damping_ratio: float = DEFAULT_STANCE_ANKLE_DAMPING_RATIO
     min_load_N: float = 50.0
+
+
+@dataclass(frozen=True)
+class StanceBody:
+    """What a loaded ankle carries: the whole body as a pendulum on it.
+
+    Attributes:
+        mass_kg: Total mass m in [kg].
+        gravity_m_s2: g in [m/s²].
+        com_height_above_ankle_m: CoM height h above the ankle joint in [m] at the
+            nominal stance.
+        ankle_kp_Nm_rad: The joint PD's (ankle pitch, ankle roll) stiffness in [N·m/rad].
+    """
+
+    mass_kg: float
+    gravity_m_s2: float
+    com_height_above_ankle_m: float
+    ankle_kp_Nm_rad: tuple[float, float]
+
+    @property
+    def weight_N(self) -> float:
+        """M g in [N]."""
+        return self.mass_kg * self.gravity_m_s2
+
+
+def loaded_ankle_damping_Nms_rad(
+    kp_Nm_rad: float, mass_kg: float, gravity_m_s2: float, height_m: float, damping_ratio: float
+) -> float:
+    """Damping in [N·m·s/rad] that gives a body rocking on a loaded ankle the ratio ζ.
+
+    The body is a point mass m at height h over the ankle spring k_p:
+    m h² θ̈ = −(k_p − m g h) θ − k_v θ̇, so k_v = 2 ζ √((k_p − m g h) m h²).
+    A spring no stiffer than the toppling m g h has no oscillation to damp: 0.
+
+    Args:
+        kp_Nm_rad: The ankle's stiffness in [N·m/rad].
+        mass_kg: The body's mass m in [kg].
+        gravity_m_s2: g in [m/s²].
+        height_m: CoM height h above the ankle in [m].
+        damping_ratio: ζ (dimensionless).
+    """
+    stiffness_Nm_rad = max(kp_Nm_rad - mass_kg * gravity_m_s2 * height_m, 0.0)
+    return float(2.0 * damping_ratio * np.sqrt(stiffness_Nm_rad * mass_kg * height_m**2))
 
 
 @dataclass(frozen=True)
@@ -107,29 +169,43 @@ def cop_bounded_ankle_torques(
     load_N: float,
     sole: SoleRectangle,
     margin_m: float,
+    horizontal_force_N: tuple[float, float] = (0.0, 0.0),
+    ankle_height_m: float = 0.0,
 ) -> tuple[float, float]:
     """Clip ankle torques so that the CoP they imply stays margin_m inside the sole.
 
-    τ_pitch = (p_x − a_x) F_z and τ_roll = −(p_y − a_y) F_z (see the module docstring),
-    so p_x − a_x ∈ [c_x − h_x + m, c_x + h_x − m] bounds τ_pitch, and likewise for roll.
+    τ_pitch = (p_x − a_x) F_z + h F_x and τ_roll = −(p_y − a_y) F_z − h F_y (see the
+    module docstring), so p_x − a_x ∈ [c_x − r_x, c_x + r_x] (r = half size − margin)
+    bounds τ_pitch to [(c_x − r_x) F_z + h F_x, (c_x + r_x) F_z + h F_x], and likewise
+    for roll.
 
     Args:
         ankle_pitch_Nm: Asked ankle pitch torque in [N·m] (positive toes down).
         ankle_roll_Nm: Asked ankle roll torque in [N·m].
-        load_N: Vertical load of the foot in [N], ≥ 0.
+        load_N: Vertical load of the foot F_z in [N], ≥ 0.
         sole: The sole rectangle relative to the ankle.
         margin_m: Margin in [m], below each half size.
+        horizontal_force_N: Ground force (F_x, F_y) on the foot in [N], foot axes.
+        ankle_height_m: Ankle height h above the ground in [m].
 
     Returns:
         The clipped (pitch, roll) torques in [N·m].
     """
     reach_x = max(sole.half_length_m - margin_m, 0.0)
     reach_y = max(sole.half_width_m - margin_m, 0.0)
+    if load_N <= 0.0:
+        return 0.0, 0.0
+    lever_pitch_Nm = ankle_height_m * horizontal_force_N[0]
+    lever_roll_Nm = -ankle_height_m * horizontal_force_N[1]
     pitch = np.clip(
-        ankle_pitch_Nm, (sole.center_x_m - reach_x) * load_N, (sole.center_x_m + reach_x) * load_N
+        ankle_pitch_Nm,
+        (sole.center_x_m - reach_x) * load_N + lever_pitch_Nm,
+        (sole.center_x_m + reach_x) * load_N + lever_pitch_Nm,
     )
     roll = np.clip(
-        ankle_roll_Nm, -(sole.center_y_m + reach_y) * load_N, -(sole.center_y_m - reach_y) * load_N
+        ankle_roll_Nm,
+        -(sole.center_y_m + reach_y) * load_N + lever_roll_Nm,
+        -(sole.center_y_m - reach_y) * load_N + lever_roll_Nm,
     )
     return float(pitch), float(roll)
 
@@ -141,6 +217,7 @@ class WalkStabiliser(Controller):
         inner: The reference-tracking controller (the paper's PD, eq. 23).
         legs: Joints of the (left, right) legs.
         sole: The sole rectangle of both feet (mirror-symmetric feet share it).
+        body: The body a loaded ankle carries (mass, CoM height, the ankles' stiffness).
         settings: Gains and limits.
 
     Raises:
@@ -155,16 +232,36 @@ class WalkStabiliser(Controller):
         inner: Controller,
         legs: Sequence[LegJoints],
         sole: SoleRectangle,
+        body: StanceBody,
         settings: WalkStabiliserSettings | None = None,
     ) -> None:
         self.inner = inner
         self.legs = tuple(legs)
         self.sole = sole
+        self.body = body
         self.settings = settings or WalkStabiliserSettings()
-        _check(self.legs, sole, self.settings)
+        _check(self.legs, sole, body, self.settings)
+        self.stance_ankle_kv_Nms_rad = self._stance_ankle_kv(self.settings, body)
         self._indices: list[tuple[int, int, int, int]] = []
         self._dq_ref = np.zeros((0, 0))
         self._dt_s = 0.0
+
+    @staticmethod
+    def _stance_ankle_kv(s: WalkStabiliserSettings, body: StanceBody) -> tuple[float, float]:
+        """(pitch, roll) stance-ankle damping at full load in [N·m·s/rad]: given or derived."""
+        if s.stance_ankle_kv_Nms_rad is not None:
+            return s.stance_ankle_kv_Nms_rad, s.stance_ankle_kv_Nms_rad
+        pitch, roll = (
+            loaded_ankle_damping_Nms_rad(
+                kp,
+                body.mass_kg,
+                body.gravity_m_s2,
+                body.com_height_above_ankle_m,
+                s.stance_ankle_damping_ratio,
+            )
+            for kp in body.ankle_kp_Nm_rad
+        )
+        return pitch, roll
 
     def reset(self, references: JointReferences, dt_s: float) -> None:
         """Reset the inner controller and look up the leg joints' columns."""
@@ -193,14 +290,22 @@ class WalkStabiliser(Controller):
     ) -> FloatArray:
         """Inner torques; on loaded legs ankle damping, the CoP bound and attitude feedback."""
         tau = np.array(self.inner.torques(t, q, dq, base_state, contacts), dtype=float)
+        readings = (contacts.left, contacts.right)
         loads = (_load_N(contacts.left), _load_N(contacts.right))
         attitude = self._attitude_torques_Nm(base_state)
         k = min(round(t / self._dt_s), self._dq_ref.shape[0] - 1)
         rate_error = self._dq_ref[k] - dq
-        for joints, load_N in zip(self._indices, loads, strict=True):
+        # World → foot axes, the feet taken to point as the trunk does.
+        cos_yaw, sin_yaw = np.cos(base_state.rpy_rad[2]), np.sin(base_state.rpy_rad[2])
+        for joints, load_N, reading in zip(self._indices, loads, readings, strict=True):
             if load_N >= self.settings.min_load_N:
                 share = load_N / sum(loads)
-                self._stance_leg(tau, joints, load_N, share, attitude, rate_error)
+                fx, fy = reading.horizontal_force_in_world_N
+                force_in_foot_N = (cos_yaw * fx + sin_yaw * fy, -sin_yaw * fx + cos_yaw * fy)
+                self._stance_leg(
+                    tau, joints, load_N, share, attitude, rate_error, force_in_foot_N,
+                    reading.ankle_height_m,
+                )  # fmt: skip
         return tau
 
     def _attitude_torques_Nm(self, base_state: BaseState) -> FloatArray:
@@ -219,14 +324,23 @@ class WalkStabiliser(Controller):
         share: float,
         attitude_Nm: FloatArray,
         rate_error_rad_s: FloatArray,
+        force_in_foot_N: tuple[float, float],
+        ankle_height_m: float,
     ) -> None:
         """Damp and clip a loaded leg's ankles; add its share of the attitude feedback."""
         hip_roll, hip_pitch, ankle_pitch, ankle_roll = joints
-        damping = share * self.settings.stance_ankle_kv_Nms_rad
-        pitch_Nm = tau[ankle_pitch] + damping * rate_error_rad_s[ankle_pitch]
-        roll_Nm = tau[ankle_roll] + damping * rate_error_rad_s[ankle_roll]
+        carried = min(load_N / self.body.weight_N, 1.0)
+        kv_pitch, kv_roll = self.stance_ankle_kv_Nms_rad
+        pitch_Nm = tau[ankle_pitch] + carried * kv_pitch * rate_error_rad_s[ankle_pitch]
+        roll_Nm = tau[ankle_roll] + carried * kv_roll * rate_error_rad_s[ankle_roll]
         tau[ankle_pitch], tau[ankle_roll] = cop_bounded_ankle_torques(
-            pitch_Nm, roll_Nm, load_N, self.sole, self.settings.cop_margin_m
+            pitch_Nm,
+            roll_Nm,
+            load_N,
+            self.sole,
+            self.settings.cop_margin_m,
+            force_in_foot_N,
+            ankle_height_m,
         )
         tau[hip_roll] += share * attitude_Nm[0]
         tau[hip_pitch] += share * attitude_Nm[1]
@@ -237,17 +351,31 @@ def _load_N(reading: ContactReading) -> float:
     return reading.normal_force_N if reading.in_contact else 0.0
 
 
-def _check(legs: tuple[LegJoints, ...], sole: SoleRectangle, s: WalkStabiliserSettings) -> None:
+def _check(
+    legs: tuple[LegJoints, ...], sole: SoleRectangle, body: StanceBody, s: WalkStabiliserSettings
+) -> None:
     """Raise SimulationError naming the first setting out of range."""
     if len(legs) != 2:
         raise SimulationError(f"legs: {len(legs)} given; the stabiliser needs (left, right)")
+    ankle_kv = s.stance_ankle_kv_Nms_rad
     checks = {
+        "body.mass_kg": (body.mass_kg, body.mass_kg > 0.0),
+        "body.gravity_m_s2": (body.gravity_m_s2, body.gravity_m_s2 > 0.0),
+        "body.com_height_above_ankle_m": (
+            body.com_height_above_ankle_m,
+            body.com_height_above_ankle_m > 0.0,
+        ),
+        "body.ankle_kp_Nm_rad": (body.ankle_kp_Nm_rad, min(body.ankle_kp_Nm_rad) >= 0.0),
+        "stance_ankle_damping_ratio": (
+            s.stance_ankle_damping_ratio,
+            s.stance_ankle_damping_ratio >= 0.0,
+        ),
         "sole.half_length_m": (sole.half_length_m, sole.half_length_m > 0.0),
         "sole.half_width_m": (sole.half_width_m, sole.half_width_m > 0.0),
         "cop_margin_m": (s.cop_margin_m, s.cop_margin_m >= 0.0),
         "attitude_kp_Nm_rad": (s.attitude_kp_Nm_rad, s.attitude_kp_Nm_rad >= 0.0),
         "attitude_kv_Nms_rad": (s.attitude_kv_Nms_rad, s.attitude_kv_Nms_rad >= 0.0),
-        "stance_ankle_kv_Nms_rad": (s.stance_ankle_kv_Nms_rad, s.stance_ankle_kv_Nms_rad >= 0.0),
+        "stance_ankle_kv_Nms_rad": (ankle_kv, ankle_kv is None or ankle_kv >= 0.0),
         "min_load_N": (s.min_load_N, s.min_load_N > 0.0),
     }
     for name, (value, valid) in checks.items():

@@ -18,9 +18,11 @@ from runpattern.sim.controllers.gains import PDGain
 from runpattern.sim.controllers.paper import PaperPDController
 from runpattern.sim.controllers.walking import (
     LegJoints,
+    StanceBody,
     WalkStabiliser,
     WalkStabiliserSettings,
     cop_bounded_ankle_torques,
+    loaded_ankle_damping_Nms_rad,
 )
 from runpattern.sim.loop import simulate
 from runpattern.sim.pybullet_backend import PybulletBackend
@@ -32,6 +34,8 @@ JOINTS = (
     "l_hip_roll", "l_hip_pitch", "l_ankle_pitch", "l_ankle_roll",
     "r_hip_roll", "r_hip_pitch", "r_ankle_pitch", "r_ankle_roll",
 )  # fmt: skip
+# HRP1's weight on its ankles: 117 kg, CoM 0.7 m above the ankle, walking ankle gains.
+BODY = StanceBody(117.0, 9.81, 0.7, (1e5, 1e5))
 LEGS = (
     LegJoints("l_hip_roll", "l_hip_pitch", "l_ankle_pitch", "l_ankle_roll"),
     LegJoints("r_hip_roll", "r_hip_pitch", "r_ankle_pitch", "r_ankle_roll"),
@@ -94,14 +98,17 @@ def _base(roll: float = 0.0, pitch: float = 0.0, rate=(0.0, 0.0)) -> BaseState:
     )
 
 
-def _contacts(left_N: float, right_N: float) -> FootContacts:
+def _contacts(
+    left_N: float, right_N: float, left_fx_N: float = 0.0, ankle_height_m: float = 0.0
+) -> FootContacts:
     return FootContacts(
-        ContactReading(left_N, left_N > 0.0), ContactReading(right_N, right_N > 0.0)
+        ContactReading(left_N, left_N > 0.0, (left_fx_N, 0.0), ankle_height_m),
+        ContactReading(right_N, right_N > 0.0, (0.0, 0.0), ankle_height_m),
     )
 
 
 def _stabiliser(tau: np.ndarray, settings: WalkStabiliserSettings | None = None) -> WalkStabiliser:
-    stabiliser = WalkStabiliser(_Constant(tau), LEGS, HRP1_SOLE, settings)
+    stabiliser = WalkStabiliser(_Constant(tau), LEGS, HRP1_SOLE, BODY, settings)
     refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
     stabiliser.reset(refs, 1e-3)
     return stabiliser
@@ -136,20 +143,82 @@ def test_stance_ankle_damping_then_the_cop_bound():
     stabiliser = _stabiliser(np.zeros(8), settings)
     dq = np.zeros(8)
     dq[2], dq[3] = -0.02, 0.5  # left ankle pitch and roll rates [rad/s], references 0
-    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(1000, 0))
-    # Pitch: 1e3 · 0.02 = 20 N·m, inside ±100; roll: −500 N·m clipped to −0.05 · 1000.
-    np.testing.assert_allclose(tau[2:4], [20.0, -50.0], atol=1e-12)
+    weight_N = 117.0 * 9.81
+    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(weight_N, 0))
+    # Pitch: 1e3 · 0.02 = 20 N·m, inside ±0.10·mg; roll: −500 N·m clipped to −0.05·mg.
+    np.testing.assert_allclose(tau[2:4], [20.0, -0.05 * weight_N], atol=1e-9)
     np.testing.assert_array_equal(tau[6:], [0.0, 0.0])
+    # Half the weight on the foot: half the damping (10 N·m); above the weight, all of it.
+    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(0.5 * weight_N, 0))
+    assert tau[2] == pytest.approx(10.0, abs=1e-9)
+    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(3.0 * weight_N, 0))
+    assert tau[2] == pytest.approx(20.0, abs=1e-9)
+
+
+def test_loaded_ankle_damping_on_a_hand_case():
+    # kp 1e5 N·m/rad, 117 kg at 0.7 m, g 9.81: spring 1e5 − 803.439 = 99196.561 N·m/rad,
+    # inertia 117 · 0.49 = 57.33 kg·m², √(99196.561 · 57.33) = 2384.730; ζ 0.2: × 0.4.
+    expected = 0.4 * np.sqrt((1e5 - 117.0 * 9.81 * 0.7) * 117.0 * 0.7**2)
+    assert expected == pytest.approx(953.892, abs=1e-3)  # N·m·s/rad, by hand
+    assert loaded_ankle_damping_Nms_rad(1e5, 117.0, 9.81, 0.7, 0.2) == pytest.approx(
+        expected, rel=1e-12
+    )
+    # It gives the pendulum m h² θ̈ = −(kp − m g h) θ − kv θ̇ the asked damping ratio.
+    kp, m, h, zeta = 3e4, 90.3, 0.76, 0.35
+    kv = loaded_ankle_damping_Nms_rad(kp, m, 9.81, h, zeta)
+    stiffness, inertia = kp - m * 9.81 * h, m * h**2
+    poles = np.roots([inertia, kv, stiffness])
+    assert -poles[0].real / abs(poles[0]) == pytest.approx(zeta, rel=1e-9)
+    # No stiffer than toppling: nothing to damp.
+    assert loaded_ankle_damping_Nms_rad(500.0, 90.3, 9.81, 0.76, 0.35) == 0.0
+
+
+def test_derived_stance_ankle_damping_is_used_when_none_is_given():
+    stabiliser = _stabiliser(np.zeros(8), WalkStabiliserSettings(attitude_kp_Nm_rad=0.0))
+    kv = loaded_ankle_damping_Nms_rad(1e5, 117.0, 9.81, 0.7, 0.2)
+    assert stabiliser.stance_ankle_kv_Nms_rad == pytest.approx((kv, kv), rel=1e-12)
+    dq = np.zeros(8)
+    dq[2] = -0.01  # rad/s
+    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(117.0 * 9.81, 0))
+    assert tau[2] == pytest.approx(0.01 * kv, rel=1e-12)
+
+
+def test_cop_bound_with_the_horizontal_force_times_the_ankle_height():
+    # Hand case: F_z 1000 N, ankle 0.1 m high, F_x = +200 N on the foot, HRP1's sole less
+    # 2 cm: p_x − a_x = (τ − h·F_x)/F_z ∈ [−0.10, 0.10] m → τ ∈ [−100 + 20, 100 + 20] N·m.
+    # Roll: p_y − a_y = −(τ + h·F_y)/F_z ∈ [−0.05, 0.05] m; F_y = −300 N → τ ∈ [−20, 80].
+    high = cop_bounded_ankle_torques(500.0, 500.0, 1000.0, HRP1_SOLE, 0.02, (200.0, -300.0), 0.1)
+    low = cop_bounded_ankle_torques(-500.0, -500.0, 1000.0, HRP1_SOLE, 0.02, (200.0, -300.0), 0.1)
+    assert high == pytest.approx((120.0, 80.0), abs=1e-9)
+    assert low == pytest.approx((-80.0, -20.0), abs=1e-9)
+    # Through the stabiliser: the world force is turned into the foot's axes by the yaw.
+    stabiliser = _stabiliser(np.full(8, 500.0), WalkStabiliserSettings(attitude_kp_Nm_rad=0.0))
+    tau = stabiliser.torques(
+        0.0, np.zeros(8), np.zeros(8), _base(), _contacts(1000.0, 0.0, 200.0, 0.1)
+    )
+    assert tau[2] == pytest.approx(120.0, abs=1e-9)
+    turned = _base()
+    turned.rpy_rad[2] = np.pi / 2  # facing +y: the world's +x force is the foot's −y
+    tau = stabiliser.torques(
+        0.0, np.zeros(8), np.zeros(8), turned, _contacts(1000.0, 0.0, 200.0, 0.1)
+    )
+    assert tau[2] == pytest.approx(100.0, abs=1e-9)
+    # Roll: F_y = −200 N in the foot: τ ∈ [−50 + 20, 50 + 20] N·m, the asked 500 → 70.
+    assert tau[3] == pytest.approx(70.0, abs=1e-9)
 
 
 def test_bad_settings_and_unknown_joints_are_refused():
     with pytest.raises(SimulationError, match="cop_margin_m"):
-        WalkStabiliser(_Constant(np.zeros(8)), LEGS, HRP1_SOLE, WalkStabiliserSettings(-0.01))
+        WalkStabiliser(_Constant(np.zeros(8)), LEGS, HRP1_SOLE, BODY, WalkStabiliserSettings(-0.01))
     with pytest.raises(SimulationError, match=r"sole\.half_width_m"):
-        WalkStabiliser(_Constant(np.zeros(8)), LEGS, SoleRectangle(0.0, 0.0, 0.1, 0.0))
+        WalkStabiliser(_Constant(np.zeros(8)), LEGS, SoleRectangle(0.0, 0.0, 0.1, 0.0), BODY)
     with pytest.raises(SimulationError, match="legs"):
-        WalkStabiliser(_Constant(np.zeros(8)), LEGS[:1], HRP1_SOLE)
-    stabiliser = WalkStabiliser(_Constant(np.zeros(2)), LEGS, HRP1_SOLE)
+        WalkStabiliser(_Constant(np.zeros(8)), LEGS[:1], HRP1_SOLE, BODY)
+    with pytest.raises(SimulationError, match="com_height_above_ankle_m"):
+        WalkStabiliser(
+            _Constant(np.zeros(8)), LEGS, HRP1_SOLE, StanceBody(117.0, 9.81, 0.0, (1e5, 1e5))
+        )
+    stabiliser = WalkStabiliser(_Constant(np.zeros(2)), LEGS, HRP1_SOLE, BODY)
     refs = JointReferences.constant(("a", "b"), np.zeros(2), (0.0, 0.0, 0.7), 0.01, 1e-3)
     with pytest.raises(SimulationError, match="l_hip_roll"):
         stabiliser.reset(refs, 1e-3)
@@ -216,6 +285,10 @@ def test_ankle_pitch_torque_sets_the_cop_as_the_bound_assumes(make_biped, crouch
     )
     log = simulate(backend, controller, refs).log
     last = log.iloc[-1]
+    readings = (backend.foot_contacts().left, backend.foot_contacts().right)
+    # The ground holds the body against the forward push: friction on each foot is backward
+    # (−13.6 N in all at the last step; the rest of the 20 N still sways the body).
+    assert all(r.horizontal_force_in_world_N[0] < -3.0 for r in readings)  # N
     for foot, (side, points) in enumerate(
         zip(("l", "r"), backend.foot_contact_points(), strict=True)
     ):
@@ -226,3 +299,13 @@ def test_ankle_pitch_torque_sets_the_cop_as_the_bound_assumes(make_biped, crouch
         assert tau > 3.0  # N·m: the push is felt (toes pressed down)
         # h·F_x ≤ 0.04 m · 10 N = 0.4 N·m → at most 0.4 / 160 N = 2.5 mm of CoP: 3 mm.
         assert cop_x - ankle_x == pytest.approx(tau / load_N, abs=3e-3)
+        # With the reading's friction force and ankle height the balance closes:
+        # τ_pitch = (p_x − a_x)·F_z + h·F_x.
+        reading = readings[foot]
+        fx_N = reading.horizontal_force_in_world_N[0]
+        assert reading.ankle_height_m == pytest.approx(0.04, abs=2e-3)  # m, the biped's ankle
+        implied_m = (tau - reading.ankle_height_m * fx_N) / reading.normal_force_N
+        # 0.3 mm: the foot's own weight and the last step's change (the log is a step old).
+        # 0.2 mm (measured 0.02–0.07 mm; without h·F_x 1.6–1.8 mm): the foot's own weight
+        # and inertia are left out of the balance.
+        assert cop_x - ankle_x == pytest.approx(implied_m, abs=2e-4)
