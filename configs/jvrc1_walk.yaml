@@ -23,10 +23,11 @@ pattern:
   sample_rate: 1000        # [Hz]
 sim:
   controller: stabilised
-  # The stabiliser's stance-ankle damping (HRP1: 1000 N·m·s/rad at full load on a
-  # 0.15 kg·m² ankle, rotor included) is bounded here by the light feet: the
-  # ankles' own inertia is 0.009-0.026 kg·m² (no rotors), kv·dt/I < 2 leaves about
-  # 9 N·m·s/rad over the derived PD (`runpattern robot check`).
+  # No walk_ankle_kv: the stabiliser derives the stance-ankle damping from the
+  # inertia the loaded ankle drives, the body's m·h² about it (not the light foot's
+  # own 0.009-0.026 kg·m², which bounded the former constant to 8 N·m·s/rad):
+  # 26 N·m·s/rad (ankle kp 558 N·m/rad, 62.4 kg, h = 0.603 m) at full load,
+  # damping ratio 0.2.
   # Trunk attitude feedback on the stance hips (HRP1: 5000 N·m/rad, 500 N·m·s/rad):
   # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
   walk_attitude_kp: 1000.0  # [N·m/rad]

@@ -23,13 +23,14 @@ pattern:
   sample_rate: 1000        # [Hz]
 sim:
   controller: stabilised
-  # The stabiliser's stance-ankle damping (HRP1: 1000 N·m·s/rad at full load on a
-  # 0.15 kg·m² ankle, rotor included) is bounded here by the light feet: the
-  # ankles' own inertia is 0.009-0.026 kg·m² (no rotors), kv·dt/I < 2 leaves about
-  # 9 N·m·s/rad over the derived PD (`runpattern robot check`).
+  # No walk_ankle_kv: the stabiliser derives the stance-ankle damping from the
+  # inertia the loaded ankle drives, the body's m·h² about it (not the light foot's
+  # own 0.009-0.026 kg·m², which bounded the former constant to 8 N·m·s/rad):
+  # 497 / 280 N·m·s/rad (pitch / roll; ankle kp 3e4 / 1e4 N·m/rad, 90.3 kg,
+  # h = 0.764 m) at full load, damping ratio 0.2.
   # Stiff stance joints, as configs/hrp1_walk.yaml, within each joint's discrete
   # bound and the coupled one (`simulate` refuses kv = 200 at hips and knees:
-  # lambda_max(dt M^-1 Kv) = 3.3 > 2). TALOS still falls (see docs/robots.md).
+  # lambda_max(dt M^-1 Kv) = 3.3 > 2). It walks, but hops (docs/robots.md).
   gains:
     hip_yaw: {kp: 20000.0, kv: 20.0}
     hip_roll: {kp: 100000.0, kv: 50.0}

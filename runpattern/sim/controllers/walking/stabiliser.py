@@ -74,7 +74,7 @@ __all__ = [
 
 DEFAULT_STANCE_ANKLE_DAMPING_RATIO = 0.2
 """Damping ratio ζ of the body rocking on a loaded ankle (dimensionless): HRP1's spec value
-1000 N·m·s/rad gives 0.2 on its ankle pitch (kp 1e5 N·m/rad, 117 kg, h = 0.69 m)."""
+1000 N·m·s/rad gives 0.21 on its ankle pitch (kp 1e5 N·m/rad, 117 kg, h = 0.70 m)."""
 
 FloatArray = NDArray[np.float64]
 
