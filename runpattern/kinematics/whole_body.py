@@ -6,7 +6,14 @@ the pendulum mass (sec. 3.1). Here, for every sample:
 
 * the trunk (body frame) stays upright and unrotated;
 * each sole stays flat (its orientation at zero leg angles) with its centre on
-  the pattern's foot position;
+  the pattern's foot position, except a swing foot whose flat sole would ask
+  its ankle pitch beyond a limit: that ankle stops at the limit and the foot
+  turns with the shank about the ankle-pitch axis (the sole's centre then
+  leaves the pattern's foot position by the turn; the rest of the leg is
+  unchanged). A flat sole asks the ankle pitch for the shank's whole lean, and
+  lifting a foot bends the knee and leans the shank further: iCub's ±35° ankle
+  pitch cannot hold a flat swing foot 5 cm up (it would need 46°). A foot on
+  the ground is never turned; its limits are checked as every joint's are.
 * each arm swings against the same-side foot (eq. 24, :mod:`.arm_swing`);
 * the body position is iterated until the WHOLE-BODY centre of mass, not the
   body origin, sits at the pattern's mass position, raised by the description's
@@ -55,15 +62,17 @@ from runpattern.errors import KinematicsError
 from runpattern.pattern.trajectory import Pattern
 from runpattern.robot.description import SIDES
 from runpattern.robot.model import IDENTITY_QUATERNION_XYZW, RobotModel
+from runpattern.robot.roles import find_joint_roles
 
 from .arm_swing import ArmSwing
 from .centre_of_mass import BatchCentreOfMass
-from .leg_ik import LegIK, ReachShortfall, make_leg_ik
+from .leg_ik import LegChain, LegIK, ReachShortfall, make_leg_ik
 
 __all__ = [
     "COM_TOLERANCE_M",
     "HELD_JOINT_LIMIT_MARGIN_RAD",
     "JointTrajectory",
+    "SwingAnkle",
     "WholeBodyKinematics",
     "check_joint_limits",
     "solve_whole_body",
@@ -135,6 +144,7 @@ class _SampleTarget:
     com_in_world: FloatArray
     feet_in_world: tuple[FloatArray, FloatArray]
     reference_rad: FloatArray | None
+    swing: tuple[bool, bool] = (False, False)
 
 
 class WholeBodyKinematics:
@@ -158,6 +168,11 @@ class WholeBodyKinematics:
         self.nominal_rad = _nominal_angles(robot)
         self._sensitivity = np.eye(3)
         self.legs: tuple[LegIK, ...] = tuple(make_leg_ik(robot, side) for side in SIDES)
+        roles = find_joint_roles(robot)
+        self.swing_ankles: tuple[SwingAnkle, ...] = tuple(
+            SwingAnkle.of_leg(robot, leg.chain, roles.joint_of(leg.chain.side, "ankle_pitch"))
+            for leg in self.legs
+        )
         self.mass = BatchCentreOfMass(robot)
         self.arms: tuple[ArmSwing, ...] = ()
         if robot.description.arms is not None:
@@ -192,6 +207,7 @@ class WholeBodyKinematics:
         com_target, angles = self._start(pattern)
         self._swing_arms(pattern, angles)
         feet = (pattern.left_foot_position_in_world, pattern.right_foot_position_in_world)
+        swing = (~pattern.contact_left, ~pattern.contact_right)
         base_guess = com_target - self._neutral_com_offset()
         leg_guess = None
         sensitivity_guess = None
@@ -205,6 +221,7 @@ class WholeBodyKinematics:
                 com_target[coarse],
                 (feet[0][coarse], feet[1][coarse]),
                 angles[coarse],
+                (swing[0][coarse], swing[1][coarse]),
             )
             rough_base, _ = rough.iterate(base_guess[coarse], tol_m, None, None)
             nearest = np.minimum(np.searchsorted(coarse, np.arange(n_samples)), len(coarse) - 1)
@@ -213,7 +230,7 @@ class WholeBodyKinematics:
                 time_s, time_s[coarse], com_target[coarse] - rough_base
             )
             leg_guess = _interpolate(time_s, time_s[coarse], rough.angles)
-        placement = _BatchPlacement(self, time_s, com_target, feet, angles)
+        placement = _BatchPlacement(self, time_s, com_target, feet, angles, swing)
         base, error = placement.iterate(base_guess, tol_m, leg_guess, progress, sensitivity_guess)
         placement.raise_first_failure(error, tol_m)
         trajectory = _assemble(self.robot, time_s, placement.angles, base, com_target, error)
@@ -252,6 +269,7 @@ class WholeBodyKinematics:
         com_target, angles = self._start(pattern)
         self._swing_arms(pattern, angles)
         feet = (pattern.left_foot_position_in_world, pattern.right_foot_position_in_world)
+        swing = (~pattern.contact_left, ~pattern.contact_right)
         base = np.empty((pattern.n_samples, 3))
         error = np.empty(pattern.n_samples)
         offset = self._neutral_com_offset()
@@ -261,6 +279,7 @@ class WholeBodyKinematics:
                 com_in_world=com_target[k],
                 feet_in_world=(feet[0][k], feet[1][k]),
                 reference_rad=angles[k - 1] if k > 0 else None,
+                swing=(bool(swing[0][k]), bool(swing[1][k])),
             )
             base[k], error[k] = self._place_body(target, com_target[k] - offset, angles[k], tol_m)
             offset = com_target[k] - base[k]
@@ -326,13 +345,16 @@ class WholeBodyKinematics:
         self, target: _SampleTarget, base: FloatArray, angles: FloatArray
     ) -> FloatArray:
         """Whole-body CoM with the body at ``base`` and both legs solved (into ``angles``)."""
-        for leg, foot in zip(self.legs, target.feet_in_world, strict=True):
+        legs = zip(self.legs, self.swing_ankles, target.feet_in_world, target.swing, strict=True)
+        for leg, ankle, foot, swinging in legs:
             indices = list(leg.chain.joint_indices)
             previous = target.reference_rad
             reference = leg.chain.seed_rad if previous is None else previous[indices]
             angles[indices] = leg.solve(
                 foot - base, leg.chain.sole_rotation_in_body, reference, target.time_s
             )
+            if swinging:
+                angles[ankle.joint_index] = ankle.clamp(angles[ankle.joint_index])
         q = self.robot.q_from(base, IDENTITY_QUATERNION_XYZW, angles)
         return self.robot.com_in_world(q)
 
@@ -347,6 +369,44 @@ class WholeBodyKinematics:
         if step_sq > BROYDEN_MIN_STEP_M**2:
             residual = com_change - self._sensitivity @ step
             self._sensitivity = self._sensitivity + np.outer(residual, step) / step_sq
+
+
+@dataclass(frozen=True)
+class SwingAnkle:
+    """The ankle-pitch limits a swing foot's turn stops at (module docstring).
+
+    Turning the ankle-pitch joint alone turns the foot about that joint's axis
+    and moves nothing above it, so clamping its angle is the swing foot's turn.
+
+    Attributes:
+        joint_index: The ankle-pitch joint's index among the actuated joints.
+        lower_rad: Its lower position limit, in [rad].
+        upper_rad: Its upper position limit, in [rad].
+    """
+
+    joint_index: int
+    lower_rad: float
+    upper_rad: float
+
+    @classmethod
+    def of_leg(cls, robot: RobotModel, chain: LegChain, joint_name: str) -> SwingAnkle:
+        """The ankle-pitch joint ``joint_name`` of ``chain`` with its limits.
+
+        Raises:
+            KinematicsError: ``joint_name`` is not one of the chain's joints.
+        """
+        if joint_name not in chain.joint_names:
+            raise KinematicsError(
+                f"{chain.limb}: its ankle pitch {joint_name!r} is not a leg joint"
+            )
+        index = robot.joint_index(joint_name)
+        return cls(
+            index, float(robot.lower_limits_rad[index]), float(robot.upper_limits_rad[index])
+        )
+
+    def clamp(self, angle_rad: FloatArray) -> FloatArray:
+        """The ankle-pitch angles (any shape) in [rad], held within the limits."""
+        return np.asarray(np.clip(angle_rad, self.lower_rad, self.upper_rad), dtype=np.float64)
 
 
 class _BatchPlacement:
@@ -365,8 +425,10 @@ class _BatchPlacement:
         com_target: FloatArray,
         feet_in_world: tuple[FloatArray, FloatArray],
         angles: FloatArray,
+        swing: tuple[BoolArray, BoolArray],
     ) -> None:
         self._kinematics = kinematics
+        self._swing = swing
         self._time_s = time_s
         self._target = com_target
         self._feet = feet_in_world
@@ -401,6 +463,9 @@ class _BatchPlacement:
                 self._time_s[rows], foot[rows] - base, leg.chain.sole_rotation_in_body, reference
             )
             angles[:, joints] = leg_angles
+            ankle = kinematics.swing_ankles[i]
+            swinging = self._swing[i][rows]
+            angles[swinging, ankle.joint_index] = ankle.clamp(angles[swinging, ankle.joint_index])
             self._excess_m[i, rows] = shortfall.excess_m
             self._detail_index[i, rows] = shortfall.detail_index
             self._details[i] = shortfall.details
