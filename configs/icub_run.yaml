@@ -1,17 +1,25 @@
 # A run of a third-party humanoid: iCub from the icub-models package
 # (robots/icub/robot.yaml, 33.1 kg). Its leg reaches 0.435 m (hip-pitch to
-# ankle-pitch axis); l0 = 0.38 m (0.87 of it: its ankle pitch turns only +-35 deg,
-# too little for a deeper crouch; HRP1 runs at 0.521 of 0.72 m). The
-# paper's timing scaled by sqrt(0.435 / 0.72) = 0.78 (the pendulum's time scale
-# for the shorter leg). Speed 0.8 m/s: Froude number v^2/(g l_leg) =
-# 0.8^2/(9.81 * 0.435) = 0.150.
+# ankle-pitch axis) and its ankle pitch turns only +-35 deg, so the stance leg
+# lives in a narrow window: l0 - alpha (mid-support) must keep the flat stance
+# foot's ankle within 35 deg, l0 + alpha plus the touchdown offset within reach.
+# l0 = 0.40 m (0.92 of the reach; at 0.39 m a stance ankle passes its stop, at
+# 0.41 m a leg is 2 mm out of reach; HRP1 runs at 0.521 of 0.72 m). The paper's
+# support time scaled by sqrt(0.435 / 0.72) = 0.78 (the pendulum's time scale for
+# the shorter leg); flight 0.07 s (alpha = 14 mm; 0.09 s: 17 mm, past the window).
+# Speed 0.8 m/s: Froude number v^2/(g l_leg) = 0.8^2/(9.81 * 0.435) = 0.150.
+# start_time: the start's vertical quintic ends at the first support's lowest
+# point with the pendulum's upward acceleration alpha*omega^2; it descends
+# monotonically (no rise above l0) only if omega * start_time <= sqrt(20), i.e.
+# start_time <= 0.137 s here (omega = 32.7 rad/s). At 0.5 s it first rises 6 cm
+# above l0, out of the leg's reach.
 gravity: 9.81            # [m/s^2]
 robot: ../robots/icub/robot.yaml  # relative to this file
 gait:
   speed: 0.8             # [m/s]
   support_time: 0.14     # T_support [s]
-  flight_time: 0.09      # T_flight [s]
-  leg_length: 0.38       # l0 [m]
+  flight_time: 0.07      # T_flight [s]
+  leg_length: 0.40       # l0 [m]
   step_eigenvalue: 0.0   # deadbeat foot placement; the gain is computed
   arm_swing_gain: -0.6   # k_arm (eq. 24)
   step_width: 0.15       # iCub foot spacing [m]
@@ -19,7 +27,7 @@ gait:
 pattern:
   ramp_steps: 6
   hold_steps: 30
-  start_time: 0.5        # [s]
+  start_time: 0.13       # [s]
   sample_rate: 1000      # [Hz]
 sim:
   controller: stabilised

@@ -1,7 +1,7 @@
 # Walking of a third-party humanoid: iCub (robots/icub/robot.yaml) at 0.4 m/s,
 # ZMP preview control on the cart-table model, as configs/hrp1_walk.yaml, with the
 # robot's own gains (derived from its joint inertias, or its robot.yaml's) and its
-# own sole. com_height: its nominal stance's CoM height (runpattern robot check).
+# own sole.
 gravity: 9.81              # [m/s^2]
 robot: ../robots/icub/robot.yaml  # relative to this file
 gait:
@@ -12,7 +12,11 @@ gait:
   step_width: 0.15         # lateral distance between the feet [m]
   swing_height: 0.04       # [m]
   steps: 24                # first and last are half steps
-  com_height: 0.5079        # whole-body CoM height [m]
+  # Whole-body CoM height [m]: the stance's 0.5259 m at l0 = 0.40 m
+  # (`runpattern robot check`) plus 1 mm; the walk's knee and ankle ranges leave a
+  # narrow window (0.5243 m: a stance ankle pitch 0.2 mrad past its 35 deg stop at
+  # 2.55 s; 0.5285 m: a leg 0.8 mm out of reach at 13.46 s).
+  com_height: 0.527
   arm_swing_gain: -0.6     # k_arm (eq. 24)
 preview:
   window: 1.6              # [s]

@@ -3,9 +3,12 @@
 # right), so the body frame is the root link turned by pi about z. Hip pitch-roll-yaw,
 # ankle pitch-roll, mesh feet, 202 links without <inertial> (sensor and skin frames).
 # Started with `runpattern robot init .../iCubGazeboV2_7/model.urdf`, then: the URDF
-# found in the installed package, the body rotation, soles at the centre of the
-# support rectangle of the URDF's own sole links, the
-# stance for l0 = 0.38 m from `runpattern robot check robots/icub/robot.yaml`.
+# found in the installed package, the body rotation, soles on the support
+# rectangle's plane under the ankle (the URDF's own l_sole/r_sole x, 2.65 cm behind
+# the rectangle's centre: the pattern puts the whole-body CoM over the sole frame,
+# and over the rectangle's centre the shank leaned 3.8 cm forward, past what the
+# 35 deg ankle pitch allows at the bottom of the stance), the arms held 0.3 rad
+# forward, and the stance for l0 = 0.40 m from `runpattern robot check robots/icub/robot.yaml`.
 name: icub
 urdf: {package_share: iCub, path: robots/iCubGazeboV2_7/model.urdf}
 package_dirs: []
@@ -14,15 +17,15 @@ body_frame_rotation_rpy_rad: [0.0, 0.0, 3.141592653589793]
 legs:
   left:
     joints: [l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll]
-    sole_frame:   # the URDF's l_sole moved to the support rectangle's centre, on its plane
+    sole_frame:   # the URDF's l_sole moved onto the support rectangle's plane (and 5 mm inward)
       parent: l_sole
-      offset_m: [0.0265, 0.005, -0.0102]
+      offset_m: [0.0, 0.005, -0.0102]
       name: left_sole
   right:
     joints: [r_hip_pitch, r_hip_roll, r_hip_yaw, r_knee, r_ankle_pitch, r_ankle_roll]
     sole_frame:
       parent: r_sole
-      offset_m: [0.0265, -0.005, -0.0102]
+      offset_m: [0.0, -0.005, -0.0102]
       name: right_sole
 arms:
   left:
@@ -30,10 +33,12 @@ arms:
              l_wrist_pitch, l_wrist_yaw]
     swing_joints: [l_shoulder_pitch, l_elbow]
     wrist_frame: l_hand
+    nominal_rad: {l_shoulder_pitch: -0.3}  # arms 17 deg forward: the shoulder pitches only 10 deg back
   right:
     joints: [r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow, r_wrist_prosup,
              r_wrist_pitch, r_wrist_yaw]
     swing_joints: [r_shoulder_pitch, r_elbow]
     wrist_frame: r_hand
-stance: {foot_spacing_m: 0.150261, knee_bend_rad: -1.0238259618583228}
-pendulum: {height_offset_m: 0.12788167418862295}  # CoM 0.5079 m above the soles at l0 = 0.38 m
+    nominal_rad: {r_shoulder_pitch: -0.3}  # arms 17 deg forward: the shoulder pitches only 10 deg back
+stance: {foot_spacing_m: 0.150261, knee_bend_rad: -0.8142278304148143}
+pendulum: {height_offset_m: 0.1259460666368154}  # CoM 0.5259 m above the soles at l0 = 0.40 m
