@@ -15,6 +15,8 @@ loading, in which the actuated joints have no position limits: pybullet would
 enforce them with constraints whose torque it does not report, and the simulate
 loop applies stops of its own instead (:mod:`runpattern.sim.joint_stops`); the
 limits are read from the original file (:attr:`PybulletBackend.joint_position_limits`).
+A URDF at pybullet's link limit also loses, in that copy only, the frame links
+that carry nothing (:mod:`runpattern.sim.urdf_prune`).
 
 Rotor inertia: when the load spec lists rotors, each rotor is a separate
 fixed-base body of one degree of freedom (no shape: it touches and shows nothing),
@@ -68,6 +70,7 @@ from .rotor_inertia import (
     rotor_urdf,
     urdf_with_absolute_meshes,
 )
+from .urdf_prune import urdf_within_link_limit
 
 __all__ = ["PybulletBackend", "import_pybullet"]
 
@@ -170,6 +173,7 @@ class PybulletBackend(Backend):
         # (rotor body, its joint's index in the robot, gear ratio N) per rotor.
         self._rotor_pairs: list[tuple[int, int, float]] = []
         self._limits: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._removed_links: frozenset[str] = frozenset()
         self._reflected_kg_m2 = np.zeros(0)
         # Row/column of each actuated joint in pybullet's mass matrix.
         self._actuated_columns: list[int] = []
@@ -254,11 +258,12 @@ class PybulletBackend(Backend):
         check_rotor_joints(original, spec.rotors)
         self._reflected_kg_m2 = reflected_inertia_kg_m2(spec.joint_names, spec.rotors)
         # Absolute mesh paths (relative, package://), so the copy loads from anywhere.
-        text = urdf_with_absolute_meshes(
+        pruned = urdf_within_link_limit(
             urdf_without_limits(original, spec.joint_names),
-            spec.urdf_path.parent,
-            spec.package_dirs,
+            (spec.left_foot_link, spec.right_foot_link),
         )
+        self._removed_links = frozenset(pruned.removed_links)
+        text = urdf_with_absolute_meshes(pruned.text, spec.urdf_path.parent, spec.package_dirs)
         # pybullet loads only from files: an internal copy, removed right after loading.
         with tempfile.TemporaryDirectory(prefix="runpattern-urdf-") as folder:
             path = Path(folder) / spec.urdf_path.name
@@ -421,7 +426,11 @@ class PybulletBackend(Backend):
         pybullet fixes a base of mass 0 in the world, and links of mass and inertia
         0 made JVRC-1 blow up within 10 ms (base speed ±11 m/s, even under plain PD).
         """
-        links = [self._link_index(name) for name in spec.massless_links]
+        links = [
+            self._link_index(name)
+            for name in spec.massless_links
+            if name not in self._removed_links  # left out of pybullet's copy: nothing to fix
+        ]
         if spec.massless_root:
             links.append(BASE_LINK_INDEX)
         for link in links:
@@ -543,7 +552,8 @@ class PybulletBackend(Backend):
         positions = [
             state[0] for state in self._call("getJointStates", self._robot, self._dof_joint_indices)
         ]
-        mass_matrix = np.array(self._call("calculateMassMatrix", self._robot, positions))
+        with _quiet_c_output():  # Bullet's warning for each URDF axis not of unit length
+            mass_matrix = np.array(self._call("calculateMassMatrix", self._robot, positions))
         columns = self._actuated_columns
         if mass_matrix.shape[0] <= max(columns, default=-1):
             raise SimulationError(
