@@ -44,6 +44,7 @@ from typing import TYPE_CHECKING
 import pandas as pd
 from matplotlib.figure import Figure
 
+from .csv_writer import csv_text
 from .errors import OutputError
 
 if TYPE_CHECKING:
@@ -175,8 +176,12 @@ OUTPUT_KINDS = (RUN_FOLDER, PATTERN_FOLDER, REPORT_FOLDER, SWEEP_FOLDER)
 
 
 def csv_bytes(frame: pd.DataFrame, float_format: str) -> bytes:
-    """A DataFrame as deterministic CSV bytes (fixed float format, LF line ends)."""
-    return frame.to_csv(index=False, float_format=float_format, lineterminator="\n").encode()
+    """A DataFrame as deterministic CSV bytes (fixed float format, LF line ends, no index).
+
+    The bytes are those of pandas ``to_csv``, written by :func:`runpattern.csv_writer.csv_text`
+    (one ``%`` formatting of the whole table instead of one Python call per value).
+    """
+    return csv_text(frame, float_format).encode()
 
 
 def parquet_bytes(frame: pd.DataFrame) -> bytes:
