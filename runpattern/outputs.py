@@ -42,12 +42,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import pandas as pd
-from matplotlib.figure import Figure
 
 from .csv_writer import csv_text
 from .errors import OutputError
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure  # matplotlib is loaded by whoever draws one
+
     from .kinematics.whole_body import JointTrajectory
     from .pattern.gaits import GaitSolution
     from .sim.loop import SimulationResult

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -184,3 +186,41 @@ def test_other_tables_are_written_by_pandas(frame: pd.DataFrame) -> None:
 def test_other_float_formats_are_left_to_pandas(float_format: str) -> None:
     frame = pd.DataFrame({"a": [1.5, -2.25], "b": [3.0, 4.0]})
     _same_bytes(frame, float_format)
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize(
+    ("spec_name", "overrides"),
+    [("hrp1_run.yaml", ["pattern.hold_steps=2"]), ("hrp1_walk.yaml", ["gait.steps=4"])],
+)
+def test_solve_outputs_are_pandas_bytes_by_the_fast_path(
+    spec_name: str, overrides: list[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # pattern.csv and joints.csv as `solve --out` renders them, from the package's own tables.
+    import runpattern.csv_writer as writer
+    from runpattern.kinematics.table import joints_frame
+    from runpattern.outputs import pattern_files
+    from runpattern.pattern.table import pattern_frame
+    from runpattern.spec import load_spec, resolve_robot_path
+    from runpattern.workflow import plan_simulation
+
+    spec_path = ROOT / "configs" / spec_name
+    spec = load_spec(spec_path, overrides)
+    plan = plan_simulation(spec, spec_path, resolve_robot_path(spec, spec_path))
+
+    def refuse(frame: pd.DataFrame, float_format: str) -> str:
+        raise AssertionError("fell back to pandas")
+
+    monkeypatch.setattr(writer, "pandas_csv_text", refuse)
+    files = pattern_files(plan.solution, spec_name, plan.trajectory)
+    monkeypatch.undo()
+    expected = {
+        "pattern.csv": pandas_csv_text(
+            pattern_frame(plan.solution.pattern), PATTERN_CSV_FLOAT_FORMAT
+        ),
+        "joints.csv": pandas_csv_text(joints_frame(plan.trajectory), JOINTS_CSV_FLOAT_FORMAT),
+    }
+    for name, text in expected.items():
+        assert files[name] == text.encode(), name
