@@ -83,6 +83,7 @@ format: $(STAMP)  ## Apply ruff's formatter and autofixes
 bench: $(STAMP)  ## Benchmarks: pattern, IK, engine vs simulate (ratios in one process), make run's total
 	$(BIN)/python benchmarks/bench_pattern.py
 	$(BIN)/python benchmarks/bench_ik.py
+	$(BIN)/python benchmarks/bench_solve.py
 	$(BIN)/python benchmarks/bench_sim.py
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_run.py
