@@ -6,7 +6,9 @@ each float through Python-level calls per value (about 1 µs each: 1.2 s for the
 :func:`csv_text` writes the same bytes with one ``%`` formatting of the whole
 body: a row template of the columns' conversions (the float format for a
 float column, ``%s`` for the others) repeated once per row, applied to the
-table's cells in row order, so the per-value work is done in C.
+table's cells in row order, so the per-value work is done in C. The rows go in
+blocks of about :data:`BLOCK_CELLS` cells: only one block's cells are Python
+objects at a time, and a block that fits the CPU's caches formats faster.
 
 Every column is rendered as pandas renders it (pandas 2–3, ``index=False``,
 ``na_rep=""``, the standard ``csv`` module's minimal quoting):
@@ -37,7 +39,7 @@ import re
 import numpy as np
 import pandas as pd
 
-__all__ = ["LINE_END", "csv_text", "pandas_csv_text"]
+__all__ = ["BLOCK_CELLS", "LINE_END", "csv_text", "pandas_csv_text"]
 
 #: Line end of every CSV the tool writes (LF, on every platform).
 LINE_END = "\n"
@@ -45,6 +47,9 @@ LINE_END = "\n"
 #: A float format the fast path accepts: exactly one ``%`` conversion of a float,
 #: nothing else (no literal text that the csv module might have to quote).
 _FLOAT_CONVERSION = re.compile(r"%[-+ #0]*[0-9]*(?:\.[0-9]+)?[eEfFgG]")
+
+#: Cells formatted at a time (a block of rows): bounds the Python objects held at once.
+BLOCK_CELLS = 1 << 15
 
 #: Types of an object column's values that ``str`` renders as pandas writes them.
 _PLAIN_TYPES = (str, int, bool, float)
@@ -75,18 +80,26 @@ def csv_text(frame: pd.DataFrame, float_format: str) -> str:
         return pandas_csv_text(frame, float_format)
     quoter = _Quoter()
     conversions = []
-    cells = np.empty((n_rows, n_columns), dtype=object)
+    sources = []
     for j in range(n_columns):
-        column = frame.iloc[:, j]
-        rendered = _render_column(column, float_format, quoter)
+        rendered = _render_column(frame.iloc[:, j], float_format, quoter)
         if rendered is None:
             return pandas_csv_text(frame, float_format)
         conversion, values = rendered
         conversions.append(conversion)
-        cells[:, j] = values
-    header = ",".join(quoter(name) for name in frame.columns) + LINE_END
+        sources.append(values)
     row_template = ",".join(conversions) + LINE_END
-    return header + (row_template * n_rows) % tuple(cells.ravel().tolist())
+    parts = [",".join(quoter(name) for name in frame.columns) + LINE_END]
+    # In blocks of rows: the cells of one block as Python objects at a time, not the table's.
+    block_rows = max(1, BLOCK_CELLS // n_columns)
+    cells = np.empty((min(block_rows, n_rows), n_columns), dtype=object)
+    for start in range(0, n_rows, block_rows):
+        stop = min(start + block_rows, n_rows)
+        block = cells[: stop - start]
+        for j, values in enumerate(sources):
+            block[:, j] = values[start:stop]
+        parts.append((row_template * (stop - start)) % tuple(block.ravel().tolist()))
+    return "".join(parts)
 
 
 def _render_column(

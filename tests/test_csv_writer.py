@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 import pandas as pd
@@ -10,6 +11,7 @@ import pytest
 from hypothesis import given, seed, settings
 from hypothesis import strategies as st
 
+from runpattern import csv_writer
 from runpattern.csv_writer import csv_text, pandas_csv_text
 from runpattern.kinematics.table import JOINTS_CSV_FLOAT_FORMAT
 from runpattern.pattern.table import PATTERN_CSV_FLOAT_FORMAT
@@ -117,9 +119,17 @@ def tables(draw: st.DrawFn) -> pd.DataFrame:
 
 @seed(20261215)
 @settings(max_examples=400, deadline=None)
-@given(frame=tables(), float_format=st.sampled_from(FLOAT_FORMATS))
-def test_random_tables_match_pandas(frame: pd.DataFrame, float_format: str) -> None:
-    _same_bytes(frame, float_format)
+@given(
+    frame=tables(),
+    float_format=st.sampled_from(FLOAT_FORMATS),
+    block_cells=st.sampled_from([1, 5, 64, csv_writer.BLOCK_CELLS]),
+)
+def test_random_tables_match_pandas(
+    frame: pd.DataFrame, float_format: str, block_cells: int
+) -> None:
+    # Small blocks: the rows are formatted in several blocks, as a long table's are.
+    with mock.patch.object(csv_writer, "BLOCK_CELLS", block_cells):
+        _same_bytes(frame, float_format)
 
 
 @pytest.mark.parametrize("float_format", FLOAT_FORMATS)
@@ -144,12 +154,10 @@ def test_text_needing_quotes_is_quoted_as_csv_quotes_it() -> None:
 
 def test_package_tables_take_the_fast_path(monkeypatch: pytest.MonkeyPatch) -> None:
     # float64, int64, bool, string and str/None/bool object columns, as the writers make them.
-    import runpattern.csv_writer as writer
-
     def refuse(frame: pd.DataFrame, float_format: str) -> str:
         raise AssertionError("fell back to pandas")
 
-    monkeypatch.setattr(writer, "pandas_csv_text", refuse)
+    monkeypatch.setattr(csv_writer, "pandas_csv_text", refuse)
     fell = np.empty(3, dtype=object)
     fell[:] = [None, "pitch", None]
     frame = pd.DataFrame(
@@ -199,7 +207,6 @@ def test_solve_outputs_are_pandas_bytes_by_the_fast_path(
     spec_name: str, overrides: list[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # pattern.csv and joints.csv as `solve --out` renders them, from the package's own tables.
-    import runpattern.csv_writer as writer
     from runpattern.kinematics.table import joints_frame
     from runpattern.outputs import pattern_files
     from runpattern.pattern.table import pattern_frame
@@ -213,7 +220,7 @@ def test_solve_outputs_are_pandas_bytes_by_the_fast_path(
     def refuse(frame: pd.DataFrame, float_format: str) -> str:
         raise AssertionError("fell back to pandas")
 
-    monkeypatch.setattr(writer, "pandas_csv_text", refuse)
+    monkeypatch.setattr(csv_writer, "pandas_csv_text", refuse)
     files = pattern_files(plan.solution, spec_name, plan.trajectory)
     monkeypatch.undo()
     expected = {
