@@ -84,6 +84,7 @@ bench: $(STAMP)  ## Benchmarks: pattern, IK, engine vs simulate (ratios in one p
 	$(BIN)/python benchmarks/bench_pattern.py
 	$(BIN)/python benchmarks/bench_ik.py
 	$(BIN)/python benchmarks/bench_solve.py
+	$(BIN)/python benchmarks/bench_csv.py
 	$(BIN)/python benchmarks/bench_sim.py
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_run.py
