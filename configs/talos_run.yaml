@@ -1,7 +1,7 @@
 # A slow run (1.05 m/s) of a third-party humanoid: PAL Robotics TALOS from the
 # example-robot-data package (robots/talos/robot.yaml), the paper's Table 1 timing.
 # Its leg reaches 0.705 m: Froude number v^2/(g l_leg) = 1.05^2/(9.81 * 0.705) = 0.159
-# commanded (it ran 1.015 m/s: 0.149).
+# commanded (it runs 1.06 m/s: 0.162; heading peak 4.1 deg, docs/robots.md).
 gravity: 9.81            # [m/s^2]
 robot: ../robots/talos/robot.yaml  # relative to this file
 gait:

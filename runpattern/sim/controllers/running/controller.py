@@ -45,6 +45,7 @@ from .phases import LegPhases
 from .placement import PlacementPlanner, predict_touchdown
 from .stance import (
     attitude_moment_Nm,
+    free_floating_joint_inertias_kgm2,
     pendulum_wrench,
     rotor_torques_Nm,
     slip_damping_torques_Nm,
@@ -164,6 +165,11 @@ class StabilisedController(Controller):
             self._lower_rad + POSTURE_LIMIT_MARGIN_RAD,
             self._upper_rad - POSTURE_LIMIT_MARGIN_RAD,
         )
+        # The slip damping's scale: each joint's own inertia, links and simulated rotors.
+        robot_order = self._posture[to_model.argsort()]
+        self._slip_inertia_kgm2 = free_floating_joint_inertias_kgm2(
+            self.robot, robot_order, self.options.armature_scale
+        )[to_model]
         self._q_ref = references.q_ref_rad
         self._dq_ref = references.dq_ref_rad_s
         self._legs = self._estimator.leg_array_indices
@@ -297,10 +303,7 @@ class StabilisedController(Controller):
                 # Ramped in with the force: at first touch the leg still moves, and full
                 # damping towards the planted rates kicked it off the ground.
                 damping = (
-                    ramps[side]
-                    * o.stance_slip_damping_rate_1_s
-                    * o.armature_scale
-                    * self._armature_kgm2[indices]
+                    ramps[side] * o.stance_slip_damping_rate_1_s * self._slip_inertia_kgm2[indices]
                 )
                 tau[indices] += slip_damping_torques_Nm(state, leg, dq[indices], damping)
                 if o.landing_hold and ramps[side] < 1.0:
@@ -377,7 +380,7 @@ class StabilisedController(Controller):
             t,
             self._dt_s,
             swing.sole_reference_in_world(origin),
-            self._iks[leg].chain.sole_rotation_in_body,
+            swing.sole_rotation_in_world(self._iks[leg].chain.sole_rotation_in_body, t),
             state.base_position_in_world,
             state.base_rotation_in_world,
             q[indices],

@@ -110,6 +110,7 @@ class LegEvents:
             origin,
             origin_velocity,
             q[self.legs[leg]],
+            state.sole_rotation_in_world[leg],
         )
         self._detectors[leg].reset()
         self.phases.lift(side, t)

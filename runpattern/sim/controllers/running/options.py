@@ -90,6 +90,8 @@ class StabilisedOptions:
         swing_clearance_m: Swing-foot rise in [m]; None takes the pattern's swing height.
         min_swing_horizon_s: Shortest swing re-planning horizon in [s].
         lift_speed_m_s: Least upward swing-foot speed at liftoff in [m/s].
+        swing_yaw_from_liftoff: Turn the swing sole's yaw from its measured yaw at
+            liftoff to the touchdown yaw along the swing (else the touchdown yaw at once).
         liftoff_lead_s: How long before the end of T_support the stance leg is lifted,
             in [s]: the planned force is small there, and the sole needs a few
             milliseconds to leave the ground.
@@ -103,7 +105,7 @@ class StabilisedOptions:
         armature_scale: Share of the model's reflected rotor inertia
             (``robot.armature_kgm2``) the simulated joints carry: 1 with the rotors
             modelled (``RunSettings.rotor_inertia``), 0 without them (which turns the
-            three rotor parts off).
+            two rotor feedforwards off; the slip damping then scales on the links).
         stance_force_ramp_s: Time in [s] over which the stance force and the slip
             damping rise from 0 at the (confirmed) touchdown to their full value
             (0: a step).
@@ -111,8 +113,10 @@ class StabilisedOptions:
             where it touched down (pressed into the ground), so the landing leg is
             never left without stiffness while its force is small.
         stance_slip_damping_rate_1_s: Stance-leg damping towards the planted rates,
-            per unit of armature, in [1/s] (D = rate·armature_scale·armature in
-            [N·m·s/rad]; must stay below 1/dt). 0 turns it off.
+            per unit of joint inertia, in [1/s]: D = rate·I in [N·m·s/rad], I each leg
+            joint's free-floating inertia, links and simulated rotors
+            (:func:`.stance.free_floating_joint_inertias_kgm2`), so D·dt/I = rate·dt
+            (must stay below 2). 0 turns it off.
     """
 
     trunk_moment: bool = True
@@ -137,6 +141,7 @@ class StabilisedOptions:
     swing_clearance_m: float | None = None
     min_swing_horizon_s: float = 0.02
     lift_speed_m_s: float = 1.0
+    swing_yaw_from_liftoff: bool = True
     liftoff_lead_s: float = 0.01
     touchdown_window_s: float = 0.1
     stance_rotor_feedforward: bool = True
@@ -170,4 +175,5 @@ class StabilisedOptions:
             match_velocity=self.swing_velocity_matching,
             gain_ramp_s=self.gain_ramp_s,
             lift_speed_m_s=self.lift_speed_m_s,
+            yaw_from_liftoff=self.swing_yaw_from_liftoff,
         )

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from runpattern.pattern.vertical import VerticalSolution
+from runpattern.robot.model import BASE_NV, IDENTITY_QUATERNION_XYZW, RobotModel, import_pinocchio
 
 from .estimate import MeasuredState
 from .options import StabilisedGains, StabilisedOptions
@@ -32,6 +33,7 @@ __all__ = [
     "MIN_COM_HEIGHT_M",
     "attitude_moment_Nm",
     "base_twist_in_base",
+    "free_floating_joint_inertias_kgm2",
     "pendulum_wrench",
     "rotor_torques_Nm",
     "slip_damping_torques_Nm",
@@ -159,8 +161,8 @@ def slip_damping_torques_Nm(
         state: The measured state.
         leg: Index of the stance leg.
         dq_leg_rad_s: The leg's joint rates (n_leg,) in [rad/s].
-        damping_Nms_rad: D per leg joint (n_leg,) in [N·m·s/rad] (rate · armature, so
-            D·dt stays below each joint's own rotor inertia).
+        damping_Nms_rad: D per leg joint (n_leg,) in [N·m·s/rad] (rate · the joint's
+            free-floating inertia, so D·dt stays below the inertia the joint feels).
     """
     if not np.any(damping_Nms_rad > 0.0):
         return np.zeros(len(dq_leg_rad_s))
@@ -168,6 +170,34 @@ def slip_damping_torques_Nm(
     twist_b = np.concatenate((velocity_b, omega_b))
     planted = planted_leg_rates(state.leg_jacobians[leg], state.base_jacobians[leg], twist_b)
     return np.asarray(-damping_Nms_rad * (dq_leg_rad_s - planted), dtype=float)
+
+
+def free_floating_joint_inertias_kgm2(
+    robot: RobotModel, posture_rad: FloatArray, rotor_share: float
+) -> FloatArray:
+    """Each actuated joint's smallest inertia (n,) in [kg·m²], robot joint order, rotors included.
+
+    1 / (M⁻¹)_ii of the free-floating joint-space inertia M at the posture (links by
+    pinocchio's CRBA, the base and every other joint free, ``rotor_share`` of the
+    reflected rotor inertia on the diagonal): the inertia a torque on that joint
+    alone meets, the least it can feel (a planted foot or a stiff neighbour only
+    adds to it). A damping D on the joint stepped every dt stays stable while
+    D·dt is well below it.
+
+    Args:
+        robot: The robot model (armature from its actuators.yaml, if any).
+        posture_rad: Every actuated joint's angle in the robot's joint order (n,) in [rad].
+        rotor_share: Share of the reflected rotor inertia the simulated joints carry
+            (1 with the rotors modelled, 0 without).
+    """
+    pin = import_pinocchio()
+    model = pin.Model(robot.model)
+    model.armature[:] = 0.0
+    q = robot.q_from(np.zeros(3), IDENTITY_QUATERNION_XYZW, posture_rad)
+    upper = np.triu(np.asarray(pin.crba(model, model.createData(), q), dtype=float))
+    mass_matrix = upper + np.triu(upper, 1).T  # CRBA fills the upper triangle
+    mass_matrix[BASE_NV:, BASE_NV:] += np.diag(rotor_share * robot.armature_kgm2)
+    return np.asarray(1.0 / np.diag(np.linalg.inv(mass_matrix))[BASE_NV:], dtype=float)
 
 
 def rotor_torques_Nm(

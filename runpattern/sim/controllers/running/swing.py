@@ -66,6 +66,9 @@ class SwingSettings:
         gain_ramp_s: Time in [s] over which the PD gains rise from 0 after liftoff (0: none).
         lift_speed_m_s: Least upward sole speed in [m/s] the path starts with: a fast
             initial lift keeps the trailing foot from scuffing (docs/controller.md).
+        yaw_from_liftoff: Turn the sole's yaw from where the stance left it to the
+            touchdown yaw over the swing (else the touchdown yaw from liftoff on: a sole
+            the stance had spun was snapped back within the gain ramp, kicking the trunk).
     """
 
     clearance_m: float
@@ -77,6 +80,7 @@ class SwingSettings:
     match_velocity: bool
     gain_ramp_s: float
     lift_speed_m_s: float
+    yaw_from_liftoff: bool = True
 
 
 @dataclass(frozen=True)
@@ -130,6 +134,7 @@ class SwingLeg:
         self._horizontal = HermitePoint(np.zeros(2), np.zeros(2), np.zeros(2))
         self._vertical = HermitePoint(np.zeros(1), np.zeros(1), np.zeros(1))
         self._q_ref = ik.chain.seed_rad.copy()
+        self._yaw_offset_rad = 0.0
         chain = ik.chain
         hip = axes_meet(chain.axes_in_body[:3], chain.points_in_body[:3])
         self._hip_in_body = chain.points_in_body[0] if hip is None else hip
@@ -147,8 +152,19 @@ class SwingLeg:
         origin_in_world: FloatArray,
         origin_velocity_in_world: FloatArray,
         leg_angles_rad: FloatArray,
+        sole_rotation_in_world: FloatArray | None = None,
     ) -> None:
-        """Start a swing from the measured sole state."""
+        """Start a swing from the measured sole state.
+
+        ``sole_rotation_in_world`` (3, 3), the measured sole orientation, starts the
+        sole's yaw where the stance left it (None: at the touchdown yaw at once).
+        """
+        self._yaw_offset_rad = 0.0
+        if sole_rotation_in_world is not None and self.settings.yaw_from_liftoff:
+            self._yaw_offset_rad = _yaw_rad(sole_rotation_in_world) - _yaw_rad(
+                self.ik.chain.sole_rotation_in_body
+            )
+            self._yaw_offset_rad = float(np.angle(np.exp(1j * self._yaw_offset_rad)))
         match = self.settings.match_velocity
         relative_velocity = sole_velocity_in_world[:2] - origin_velocity_in_world[:2]
         self._liftoff_s = time_s
@@ -165,6 +181,29 @@ class SwingLeg:
             np.array([sole_in_world[2]]), np.array([vertical_velocity]), np.zeros(1)
         )
         self._q_ref = leg_angles_rad.copy()
+
+    def sole_rotation_in_world(self, touchdown_rotation: FloatArray, time_s: float) -> FloatArray:
+        """The sole orientation (3, 3) the leg should have now, world axes.
+
+        Roll and pitch are the touchdown orientation's throughout; the yaw turns from
+        the measured yaw at liftoff to the touchdown yaw along a quintic
+        10u³ − 15u⁴ + 6u⁵ (at rest in yaw at both ends), u the share of the time from
+        liftoff to the start of the touchdown approach.
+
+        Args:
+            touchdown_rotation: The sole orientation at touchdown (3, 3), world axes.
+            time_s: Now in [s].
+        """
+        if self._yaw_offset_rad == 0.0:
+            return touchdown_rotation
+        elapsed = max(time_s - self._liftoff_s, 0.0)
+        left = max(self._time_to_touchdown_s - self.settings.approach_s, 0.0)
+        u = 1.0 if elapsed + left <= 0.0 else min(elapsed / (elapsed + left), 1.0)
+        share = 1.0 - u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+        angle = share * self._yaw_offset_rad
+        c, s_ = np.cos(angle), np.sin(angle)
+        turn = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+        return np.asarray(turn @ touchdown_rotation, dtype=float)
 
     @property
     def horizontal_reference(self) -> HermitePoint:
@@ -302,6 +341,11 @@ class SwingLeg:
             except ReachError:
                 target = self._hip_in_body + REACH_SHRINK * (target - self._hip_in_body)
         return self._q_ref.copy()
+
+
+def _yaw_rad(rotation: FloatArray) -> float:
+    """Heading in [rad] of a rotation's x axis about the world z."""
+    return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
 
 
 def swing_origin(state: MeasuredState, relative_to_pelvis: bool) -> tuple[FloatArray, FloatArray]:

@@ -157,3 +157,55 @@ def test_feedforward_is_ramped_with_the_gains(left_leg_ik) -> None:
             swing.torques(0.005, 1e-3, sole, np.eye(3), pelvis, np.eye(3), seed, np.zeros(6), ff)
         )
     np.testing.assert_allclose(torques[1] - torques[0], 0.25 * feedforward, atol=1e-9)
+
+
+def _yaw_about_z(angle_rad: float) -> np.ndarray:
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def test_swing_sole_yaw_turns_smoothly_from_its_liftoff_yaw(left_leg_ik) -> None:
+    """The sole's yaw starts where the stance left it and reaches the touchdown yaw at rest."""
+    swing = _swing(left_leg_ik)
+    touchdown = left_leg_ik.chain.sole_rotation_in_body
+    spun_rad = 0.3  # the stance foot turned 17° on the ground
+    pelvis = np.array([0.0, 0.0, 0.73])
+    swing.lift_off(
+        0.0, np.array([-0.3, 0.1, 0.0]), np.zeros(3), pelvis, np.zeros(3),
+        left_leg_ik.chain.seed_rad, _yaw_about_z(spun_rad) @ touchdown,
+    )  # fmt: skip
+    dt, duration = 1e-3, 0.4  # the approach (0.03 s) starts at 0.37 s
+    yaws = []
+    for k in range(round(duration / dt) + 1):
+        target = SwingTarget(
+            time_to_touchdown_s=duration - k * dt,
+            foot_in_world=np.array([0.3, 0.1, 0.0]),
+            origin_at_touchdown_in_world=pelvis,
+            relative_velocity_m_s=np.zeros(2),
+        )
+        swing.step(target, dt)
+        rotation = swing.sole_rotation_in_world(touchdown, k * dt)
+        relative = rotation @ touchdown.T
+        # Only the yaw turns: the relative rotation is about z (round-off, 1e-12).
+        np.testing.assert_allclose(relative[2], [0.0, 0.0, 1.0], atol=1e-12)
+        yaws.append(np.arctan2(relative[1, 0], relative[0, 0]))
+    yaw = np.array(yaws)
+    assert yaw[0] == pytest.approx(spun_rad, abs=1e-12)
+    # From the approach on, the touchdown yaw exactly.
+    np.testing.assert_allclose(yaw[370:], 0.0, atol=1e-12)
+    # Monotone, and at rest in yaw at both ends: the quintic's slope there is
+    # O(u²), under 1e-4 of the mean rate 0.3 rad / 0.37 s one step from either end.
+    assert np.all(np.diff(yaw[:371]) <= 0.0)
+    mean_rate = spun_rad / 0.37
+    assert abs(yaw[1] - yaw[0]) / dt < 1e-4 * mean_rate
+    assert abs(yaw[370] - yaw[369]) / dt < 1e-4 * mean_rate
+
+
+def test_swing_without_a_measured_rotation_ends_at_the_touchdown_yaw(left_leg_ik) -> None:
+    swing = _swing(left_leg_ik)
+    touchdown = left_leg_ik.chain.sole_rotation_in_body
+    swing.lift_off(
+        0.0, np.array([-0.3, 0.1, 0.0]), np.zeros(3), np.zeros(3), np.zeros(3),
+        left_leg_ik.chain.seed_rad,
+    )  # fmt: skip
+    np.testing.assert_array_equal(swing.sole_rotation_in_world(touchdown, 0.0), touchdown)
