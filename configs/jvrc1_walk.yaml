@@ -28,7 +28,11 @@ sim:
   # own 0.009-0.026 kg·m², which bounded the former constant to 8 N·m·s/rad):
   # 26 N·m·s/rad (ankle kp 558 N·m/rad, 62.4 kg, h = 0.603 m) at full load,
   # damping ratio 0.2.
-  # Trunk attitude feedback on the stance hips (HRP1: 5000 N·m/rad, 500 N·m·s/rad):
-  # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
-  walk_attitude_kp: 1000.0  # [N·m/rad]
+  # Trunk attitude feedback on the stance hips. No walk_attitude_kp: JVRC-1's
+  # derived ankle stiffness (558 N·m/rad) barely exceeds the body's toppling
+  # m·g·h = 369 N·m/rad, so the body over a loaded foot rocks at 2.9 rad/s, slower
+  # than the step; the stabiliser derives the attitude stiffness that, with the
+  # ankle's, makes it rock at 20 rad/s: m·h²·ω² + m·g·h − k_ankle = 62.4·0.6026²·400
+  # + 369 − 558 = 8873 N·m/rad (roll and pitch). Its damping acts between the light
+  # pelvis and the thigh, bounded like the hips' own kv (200 falls at 0.5 s).
   walk_attitude_kv: 50.0    # [N·m·s/rad]

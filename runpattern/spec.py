@@ -347,11 +347,12 @@ class SimSpec(_StrictModel):
         le=MAX_COP_MARGIN_M,
         description="stabilised walk: CoP kept this far inside the sole [m]",
     )
-    walk_attitude_kp: float = Field(
+    walk_attitude_kp: float | None = Field(
         _WALK.attitude_kp_Nm_rad,
         ge=0.0,
         le=MAX_KP_NM_RAD,
-        description="stabilised walk: trunk attitude stiffness, stance hips [N·m/rad]",
+        description="stabilised walk: trunk attitude stiffness, stance hips [N·m/rad]; "
+        "unset: derived from the body over a loaded ankle",
     )
     walk_attitude_kv: float = Field(
         _WALK.attitude_kv_Nms_rad,

@@ -2,20 +2,24 @@
 
 from .stabiliser import (
     DEFAULT_STANCE_ANKLE_DAMPING_RATIO,
+    DEFAULT_STANCE_ROCKING_RAD_S,
     LegJoints,
     StanceBody,
     WalkStabiliser,
     WalkStabiliserSettings,
+    attitude_stiffness_for_rocking_Nm_rad,
     cop_bounded_ankle_torques,
     loaded_ankle_damping_Nms_rad,
 )
 
 __all__ = [
     "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
+    "DEFAULT_STANCE_ROCKING_RAD_S",
     "LegJoints",
     "StanceBody",
     "WalkStabiliser",
     "WalkStabiliserSettings",
+    "attitude_stiffness_for_rocking_Nm_rad",
     "cop_bounded_ankle_torques",
     "loaded_ankle_damping_Nms_rad",
 ]

@@ -64,10 +64,12 @@ from ..base import Controller, JointReferences
 
 __all__ = [
     "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
+    "DEFAULT_STANCE_ROCKING_RAD_S",
     "LegJoints",
     "StanceBody",
     "WalkStabiliser",
     "WalkStabiliserSettings",
+    "attitude_stiffness_for_rocking_Nm_rad",
     "cop_bounded_ankle_torques",
     "loaded_ankle_damping_Nms_rad",
 ]
@@ -75,6 +77,13 @@ __all__ = [
 DEFAULT_STANCE_ANKLE_DAMPING_RATIO = 0.2
 """Damping ratio ζ of the body rocking on a loaded ankle (dimensionless): HRP1's spec value
 1000 N·m·s/rad gives 0.21 on its ankle pitch (kp 1e5 N·m/rad, 117 kg, h = 0.70 m)."""
+
+DEFAULT_STANCE_ROCKING_RAD_S = 20.0
+"""Rocking frequency ω in [rad/s] the derived trunk attitude stiffness gives the body over
+a loaded foot, together with the ankle's: below TALOS's ankle pitch alone (3e4 N·m/rad,
+90.3 kg, h = 0.764 m: 23.6 rad/s) and HRP1's (41.6), so neither would need any; JVRC-1's
+ankle alone (558 N·m/rad against a toppling m g h of 369) rocks at 2.9 rad/s, slower than
+its 0.6 s step (10.5 rad/s)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -86,21 +95,25 @@ class WalkStabiliserSettings:
     Attributes:
         cop_margin_m: Least distance in [m] kept between the CoP the ankle torques
             imply and the sole's border.
-        attitude_kp_Nm_rad: Trunk attitude stiffness on the stance hips in [N·m/rad].
+        attitude_kp_Nm_rad: Trunk attitude stiffness on the stance hips in [N·m/rad];
+            None: derived per axis from the body over a loaded ankle
+            (:func:`attitude_stiffness_for_rocking_Nm_rad`).
         attitude_kv_Nms_rad: Trunk attitude damping on the stance hips in [N·m·s/rad].
         stance_ankle_kv_Nms_rad: Extra damping of a stance ankle at full load in
             [N·m·s/rad] (the foot carrying the weight m g), scaled by its load / (m g);
             None: derived from the loaded inertia (:func:`loaded_ankle_damping_Nms_rad`).
         stance_ankle_damping_ratio: ζ of the derived stance-ankle damping (dimensionless).
         min_load_N: Foot load in [N] from which a foot counts as stance.
+        stance_rocking_rad_s: ω in [rad/s] of the derived attitude stiffness.
     """
 
     cop_margin_m: float = 0.02
-    attitude_kp_Nm_rad: float = 5.0e3
+    attitude_kp_Nm_rad: float | None = None
     attitude_kv_Nms_rad: float = 500.0
     stance_ankle_kv_Nms_rad: float | None = None
     stance_ankle_damping_ratio: float = DEFAULT_STANCE_ANKLE_DAMPING_RATIO
     min_load_N: float = 50.0
+    stance_rocking_rad_s: float = DEFAULT_STANCE_ROCKING_RAD_S
 
 
 @dataclass(frozen=True)
@@ -144,6 +157,32 @@ def loaded_ankle_damping_Nms_rad(
     """
     stiffness_Nm_rad = max(kp_Nm_rad - mass_kg * gravity_m_s2 * height_m, 0.0)
     return float(2.0 * damping_ratio * np.sqrt(stiffness_Nm_rad * mass_kg * height_m**2))
+
+
+def attitude_stiffness_for_rocking_Nm_rad(
+    ankle_kp_Nm_rad: float,
+    mass_kg: float,
+    gravity_m_s2: float,
+    height_m: float,
+    rocking_rad_s: float,
+) -> float:
+    """Trunk attitude stiffness in [N·m/rad] that makes the body rock over a loaded foot at ω.
+
+    The body is a point mass m at height h over the ankle. Tilted by θ with the foot
+    flat, the ankle spring k_a and the attitude feedback k (the stance hips turn the
+    trunk back by its measured tilt) restore it against the toppling m g h:
+    m h² θ̈ = −(k_a + k − m g h) θ, so k = m h² ω² + m g h − k_a, and 0 where the
+    ankle alone is stiff enough.
+
+    Args:
+        ankle_kp_Nm_rad: The joint PD's ankle stiffness k_a about the axis in [N·m/rad].
+        mass_kg: The body's mass m in [kg].
+        gravity_m_s2: g in [m/s²].
+        height_m: CoM height h above the ankle in [m].
+        rocking_rad_s: ω in [rad/s].
+    """
+    needed_Nm_rad = mass_kg * height_m**2 * rocking_rad_s**2 + mass_kg * gravity_m_s2 * height_m
+    return float(max(needed_Nm_rad - ankle_kp_Nm_rad, 0.0))
 
 
 @dataclass(frozen=True)
@@ -242,6 +281,7 @@ class WalkStabiliser(Controller):
         self.settings = settings or WalkStabiliserSettings()
         _check(self.legs, sole, body, self.settings)
         self.stance_ankle_kv_Nms_rad = self._stance_ankle_kv(self.settings, body)
+        self.attitude_kp_Nm_rad = self._attitude_kp(self.settings, body)
         self._indices: list[tuple[int, int, int, int]] = []
         self._dq_ref = np.zeros((0, 0))
         self._dt_s = 0.0
@@ -262,6 +302,23 @@ class WalkStabiliser(Controller):
             for kp in body.ankle_kp_Nm_rad
         )
         return pitch, roll
+
+    @staticmethod
+    def _attitude_kp(s: WalkStabiliserSettings, body: StanceBody) -> tuple[float, float]:
+        """(roll, pitch) trunk attitude stiffness in [N·m/rad]: given or derived."""
+        if s.attitude_kp_Nm_rad is not None:
+            return s.attitude_kp_Nm_rad, s.attitude_kp_Nm_rad
+        pitch, roll = (
+            attitude_stiffness_for_rocking_Nm_rad(
+                kp,
+                body.mass_kg,
+                body.gravity_m_s2,
+                body.com_height_above_ankle_m,
+                s.stance_rocking_rad_s,
+            )
+            for kp in body.ankle_kp_Nm_rad
+        )
+        return roll, pitch
 
     def reset(self, references: JointReferences, dt_s: float) -> None:
         """Reset the inner controller and look up the leg joints' columns."""
@@ -314,7 +371,8 @@ class WalkStabiliser(Controller):
         tilt_rad = base_state.rpy_rad[:2]
         rate_rad_s = base_state.angular_velocity_in_world[:2]
         # +τ on the thigh is −τ on the trunk: a restoring moment for positive gains.
-        return np.asarray(s.attitude_kp_Nm_rad * tilt_rad + s.attitude_kv_Nms_rad * rate_rad_s)
+        kp = np.asarray(self.attitude_kp_Nm_rad)
+        return np.asarray(kp * tilt_rad + s.attitude_kv_Nms_rad * rate_rad_s)
 
     def _stance_leg(
         self,
@@ -373,7 +431,11 @@ def _check(
         "sole.half_length_m": (sole.half_length_m, sole.half_length_m > 0.0),
         "sole.half_width_m": (sole.half_width_m, sole.half_width_m > 0.0),
         "cop_margin_m": (s.cop_margin_m, s.cop_margin_m >= 0.0),
-        "attitude_kp_Nm_rad": (s.attitude_kp_Nm_rad, s.attitude_kp_Nm_rad >= 0.0),
+        "attitude_kp_Nm_rad": (
+            s.attitude_kp_Nm_rad,
+            s.attitude_kp_Nm_rad is None or s.attitude_kp_Nm_rad >= 0.0,
+        ),
+        "stance_rocking_rad_s": (s.stance_rocking_rad_s, s.stance_rocking_rad_s >= 0.0),
         "attitude_kv_Nms_rad": (s.attitude_kv_Nms_rad, s.attitude_kv_Nms_rad >= 0.0),
         "stance_ankle_kv_Nms_rad": (ankle_kv, ankle_kv is None or ankle_kv >= 0.0),
         "min_load_N": (s.min_load_N, s.min_load_N > 0.0),

@@ -21,6 +21,7 @@ from runpattern.sim.controllers.walking import (
     StanceBody,
     WalkStabiliser,
     WalkStabiliserSettings,
+    attitude_stiffness_for_rocking_Nm_rad,
     cop_bounded_ankle_torques,
     loaded_ankle_damping_Nms_rad,
 )
@@ -183,6 +184,40 @@ def test_derived_stance_ankle_damping_is_used_when_none_is_given():
     assert tau[2] == pytest.approx(0.01 * kv, rel=1e-12)
 
 
+def test_attitude_stiffness_for_rocking_on_a_hand_case():
+    # JVRC-1-like: 62.4 kg at 0.6 m, ankle 558 N·m/rad, ω 20 rad/s, g 9.81 m/s²:
+    # m h² ω² = 62.4 · 0.36 · 400 = 8985.6, m g h = 367.2864, less the ankle's 558 N·m/rad.
+    expected = 8985.6 + 367.2864 - 558.0
+    assert expected == pytest.approx(8794.8864, abs=1e-9)  # N·m/rad, by hand
+    k = attitude_stiffness_for_rocking_Nm_rad(558.0, 62.4, 9.81, 0.6, 20.0)
+    assert k == pytest.approx(expected, rel=1e-12)
+    # With the ankle's it gives m h² θ̈ = −(k_a + k − m g h) θ the asked ω (rad/s).
+    omega = np.sqrt((558.0 + k - 62.4 * 9.81 * 0.6) / (62.4 * 0.6**2))
+    assert omega == pytest.approx(20.0, rel=1e-12)
+    # HRP1's walking ankle (1e5 N·m/rad, 117 kg, 0.7 m) alone rocks at 41.6 rad/s: none.
+    assert attitude_stiffness_for_rocking_Nm_rad(1e5, 117.0, 9.81, 0.7, 20.0) == 0.0
+
+
+def test_derived_attitude_stiffness_per_axis_when_none_is_given():
+    # Ankle pitch 1e4, roll 5e3 N·m/rad under HRP1's body (117 kg, 0.7 m), ω 20 rad/s:
+    # m h² ω² + m g h = 22932 + 803.439 = 23735.439 N·m/rad less each ankle's stiffness.
+    body = StanceBody(117.0, 9.81, 0.7, (1e4, 5e3))
+    settings = WalkStabiliserSettings(attitude_kv_Nms_rad=0.0)
+    stabiliser = WalkStabiliser(_Constant(np.zeros(8)), LEGS, HRP1_SOLE, body, settings)
+    refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
+    stabiliser.reset(refs, 1e-3)
+    roll_kp, pitch_kp = 23735.439 - 5e3, 23735.439 - 1e4
+    assert stabiliser.attitude_kp_Nm_rad == pytest.approx((roll_kp, pitch_kp), abs=1e-9)
+    # Roll 0.01 rad, pitch −0.02 rad on the left foot alone: all of it on the left hips.
+    tau = stabiliser.torques(
+        0.0, np.zeros(8), np.zeros(8), _base(0.01, -0.02), _contacts(1000.0, 0.0)
+    )
+    np.testing.assert_allclose(tau[:2], [0.01 * roll_kp, -0.02 * pitch_kp], atol=1e-9)
+    # A given stiffness replaces the rule on both axes.
+    given = _stabiliser(np.zeros(8), WalkStabiliserSettings(attitude_kp_Nm_rad=3e3))
+    assert given.attitude_kp_Nm_rad == (3e3, 3e3)
+
+
 def test_cop_bound_with_the_horizontal_force_times_the_ankle_height():
     # Hand case: F_z 1000 N, ankle 0.1 m high, F_x = +200 N on the foot, HRP1's sole less
     # 2 cm: p_x − a_x = (τ − h·F_x)/F_z ∈ [−0.10, 0.10] m → τ ∈ [−100 + 20, 100 + 20] N·m.
@@ -214,6 +249,11 @@ def test_bad_settings_and_unknown_joints_are_refused():
         WalkStabiliser(_Constant(np.zeros(8)), LEGS, SoleRectangle(0.0, 0.0, 0.1, 0.0), BODY)
     with pytest.raises(SimulationError, match="legs"):
         WalkStabiliser(_Constant(np.zeros(8)), LEGS[:1], HRP1_SOLE, BODY)
+    with pytest.raises(SimulationError, match="stance_rocking_rad_s"):
+        WalkStabiliser(
+            _Constant(np.zeros(8)), LEGS, HRP1_SOLE, BODY,
+            WalkStabiliserSettings(stance_rocking_rad_s=-1.0),
+        )  # fmt: skip
     with pytest.raises(SimulationError, match="com_height_above_ankle_m"):
         WalkStabiliser(
             _Constant(np.zeros(8)), LEGS, HRP1_SOLE, StanceBody(117.0, 9.81, 0.0, (1e5, 1e5))
