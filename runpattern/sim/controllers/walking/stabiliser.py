@@ -24,7 +24,12 @@ are added on every foot that carries at least ``min_load_N``:
    upright) add τ_hip_roll = s (k φ + d ω_x), τ_hip_pitch = s (k θ + d ω_y) on
    each loaded leg, s being that foot's share of the vertical load. A hip
    torque acts +τ on the thigh and −τ on the trunk about the joint axis, so the
-   trunk feels −s (k φ + d ω_x): a restoring moment.
+   trunk feels −s (k φ + d ω_x): a restoring moment. With the foot flat this
+   rights the whole body over the ankle, in parallel with the ankle's spring k_a:
+   m h² θ̈ = −(k_a + k − m g h) θ. k is the spec's constant, or (unset) per axis
+   k = max(m h² ω² + m g h − k_a, 0) with ω = ``stance_rocking_rad_s``
+   (:func:`attitude_stiffness_for_rocking_Nm_rad`): an ankle barely stiffer than
+   the toppling m g h (JVRC-1's) otherwise lets the body rock slower than a step.
 3. **Stance ankle damping.** The whole body rocks about a stance ankle: with
    the ankle's kp = 1e5 N·m/rad and the body's 75 kg·m² about it, that mode
    (about 36 rad/s) has a damping ratio under 0.04 with the joint PD's
@@ -80,10 +85,10 @@ DEFAULT_STANCE_ANKLE_DAMPING_RATIO = 0.2
 
 DEFAULT_STANCE_ROCKING_RAD_S = 20.0
 """Rocking frequency ω in [rad/s] the derived trunk attitude stiffness gives the body over
-a loaded foot, together with the ankle's: below TALOS's ankle pitch alone (3e4 N·m/rad,
-90.3 kg, h = 0.764 m: 23.6 rad/s) and HRP1's (41.6), so neither would need any; JVRC-1's
-ankle alone (558 N·m/rad against a toppling m g h of 369) rocks at 2.9 rad/s, slower than
-its 0.6 s step (10.5 rad/s)."""
+a loaded foot, together with the ankle's: below what TALOS's ankle pitch gives alone
+(3e4 N·m/rad, 90.3 kg, h = 0.764 m: 23.6 rad/s) and HRP1's (1e5, 117 kg, 0.70 m: 41.6),
+so neither needs any; JVRC-1's ankle alone (558 N·m/rad against a toppling m g h of
+369) rocks at 2.9 rad/s, slower than its 0.6 s step (10.5 rad/s)."""
 
 FloatArray = NDArray[np.float64]
 
