@@ -35,7 +35,13 @@ import yaml
 
 from runpattern.errors import RobotDescriptionError
 
-from .description import SIDES, read_urdf_names, robot_description_from_mapping
+from .description import (
+    SIDES,
+    package_share_dir,
+    python_package_dir,
+    read_urdf_names,
+    robot_description_from_mapping,
+)
 from .model import RobotModel, import_pinocchio
 from .roles import arm_roles_from_geometry, find_joint_roles
 from .sole import sole_rectangle
@@ -46,6 +52,7 @@ __all__ = [
     "DEFAULT_LEG_LENGTH_FRACTION",
     "init_robot_yaml",
     "package_dirs_for",
+    "urdf_entry_for",
 ]
 
 #: Default l0 as a fraction of the longest reachable l (HRP1: 0.521 of 0.72 m).
@@ -68,6 +75,48 @@ def package_dirs_for(urdf_path: Path) -> list[Path]:
         if any((folder / package).is_dir() for package in packages) and folder not in found:
             found.append(folder)
     return found
+
+
+def urdf_entry_for(urdf_path: Path) -> tuple[dict[str, str], Path] | None:
+    """The URDF as a path inside an installed package, if it lies in one.
+
+    A URDF under ``share/<distribution>/`` of an installed distribution (cmeel data
+    packages such as example-robot-data) becomes ``{package_share, path}``; one
+    inside an installed Python package becomes ``{python_package, path}``. Either
+    form keeps the ``robot.yaml`` valid wherever the environment lives (a path
+    into a virtual environment does not survive another checkout).
+
+    Args:
+        urdf_path: The URDF file, resolved.
+
+    Returns:
+        The ``urdf:`` entry and the package folder it adds to the package folders
+        (so ``package_dirs`` need not repeat it), or None outside any package.
+    """
+    folders = list(urdf_path.parents)
+    for folder in folders:
+        if folder.parent.name == "share":
+            try:
+                share = package_share_dir(folder.name)
+            except RobotDescriptionError:
+                continue
+            if share.resolve() == folder:
+                entry = {"package_share": folder.name, "path": _posix(urdf_path, folder)}
+                return entry, folder.parent
+    for folder in reversed(folders):
+        if not folder.name.isidentifier() or not (folder / "__init__.py").is_file():
+            continue
+        try:
+            package = python_package_dir(folder.name)
+        except RobotDescriptionError:
+            continue
+        if package == folder:
+            return {"python_package": folder.name, "path": _posix(urdf_path, folder)}, folder.parent
+    return None
+
+
+def _posix(path: Path, folder: Path) -> str:
+    return path.relative_to(folder).as_posix()
 
 
 def _child_links(urdf_path: Path) -> dict[str, str]:
@@ -219,7 +268,12 @@ def init_robot_yaml(
     stance = stance_at(robot, roles, leg_length_m)
     raw["stance"] = {"foot_spacing_m": _round(spacing), "knee_bend_rad": stance.knee_bend_rad}
     raw["pendulum"] = {"height_offset_m": stance.height_offset_m}
-    raw["urdf"] = _path_text(urdf, base)
+    packaged = urdf_entry_for(urdf)
+    if packaged is None:
+        raw["urdf"] = _path_text(urdf, base)
+    else:
+        raw["urdf"], added = packaged
+        package_dirs = [d for d in package_dirs if d != added]
     raw["package_dirs"] = [_path_text(d, base) for d in package_dirs]
     header = (
         f"# First robot.yaml for {urdf.name}, written by `runpattern robot init`: read and edit.\n"

@@ -11,6 +11,18 @@ JVRC-1's multibody diverge within 10 ms). A massless *root* link is listed
 apart (:attr:`MassCheck.massless_root`): pybullet treats a base of mass 0 as
 fixed in the world, so it gets the same negligible mass.
 
+A link that *has* an ``<inertial>`` of mass 0 (Romeo's root link and its 48
+finger links) is the same problem in another form: pybullet fixes a root of
+mass 0 in the world (the robot would hang in the air), and a joint that moves
+only links of mass 0 has no inertia to hold (pinocchio: I = 0). Those links are
+listed with the massless ones when they are the root or hang on a moving joint
+with nothing of mass beyond it (:attr:`MassCheck.zero_mass_links`); links of
+mass 0 on fixed joints (HRP1's sole and wrist frames) are merged into their
+parent by pinocchio and left as they are. The simulator loads each listed link
+with :data:`MASSLESS_LINK_MASS_KG` and :data:`MASSLESS_LINK_INERTIA_KGM2` (so a
+root is free and every joint has something to move), and
+:func:`stand_in_inertias` gives pinocchio the same for the joints that move them.
+
 A URDF whose links all have zero mass is refused: it cannot be simulated.
 """
 
@@ -19,21 +31,38 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from runpattern.errors import RobotDescriptionError
 
 __all__ = [
+    "MASSLESS_LINK_INERTIA_KGM2",
+    "MASSLESS_LINK_MASS_KG",
     "PYBULLET_DEFAULT_INERTIA_KGM2",
     "PYBULLET_DEFAULT_MASS_KG",
     "LinkMass",
     "MassCheck",
     "check_link_masses",
+    "stand_in_inertias",
 ]
 
 #: Mass pybullet gives a URDF link without ``<inertial>``, in [kg].
 PYBULLET_DEFAULT_MASS_KG = 1.0
 #: Principal inertia pybullet gives such a link about each axis, in [kg·m²].
 PYBULLET_DEFAULT_INERTIA_KGM2 = 1.0
+
+MASSLESS_LINK_MASS_KG = 1e-3
+"""Mass in [kg] given to a link without ``<inertial>`` (pinocchio sees 0, pybullet
+would load 1 kg): a base of mass 0 is fixed in pybullet, and links of mass 0 made
+the multibody diverge; the totals then differ by this much per such link."""
+
+MASSLESS_LINK_INERTIA_KGM2 = 1e-6
+"""Principal inertia in [kg·m²] given to such a link about each axis (pybullet: 1)."""
+
+#: URDF joint types that do not move.
+_FIXED_JOINT_TYPES = frozenset({"fixed"})
 
 
 @dataclass(frozen=True)
@@ -61,9 +90,14 @@ class MassCheck:
         urdf_path: The URDF read.
         links: Every link, in file order.
         massless_links: Non-root links without ``<inertial>``: load them nearly massless.
-        massless_root: Whether the root link has no ``<inertial>`` (pybullet: 1 kg;
-            it must not get 0, a base of mass 0 is fixed in pybullet).
+        massless_root: Whether the root link has no ``<inertial>`` or one of mass 0
+            (pybullet: 1 kg, or fixed in the world; it must not get 0).
         findings: Warning-level sentences for the user, empty when both agree.
+        zero_mass_links: The links among ``massless_links`` (and the root, when
+            ``massless_root``) that have an ``<inertial>`` of mass 0: the root, or
+            links on a moving joint with nothing of mass beyond it.
+        unheld_joints: Moving joints with nothing of mass beyond them: pinocchio
+            gets :func:`stand_in_inertias` for their links.
     """
 
     urdf_path: Path
@@ -71,6 +105,8 @@ class MassCheck:
     massless_links: tuple[str, ...]
     massless_root: bool
     findings: tuple[str, ...]
+    zero_mass_links: tuple[str, ...] = ()
+    unheld_joints: tuple[str, ...] = ()
 
     @property
     def pinocchio_mass_kg(self) -> float:
@@ -115,10 +151,17 @@ def check_link_masses(urdf_path: Path, source: Path | None = None) -> MassCheck:
     except (ET.ParseError, OSError) as exc:
         raise RobotDescriptionError(f"{urdf_path}: not readable URDF XML: {exc}") from exc
     children = {str(c.get("link")) for j in root.findall("joint") for c in j.findall("child")}
+    masses = {str(e.get("name")): _mass_of(e, urdf_path) for e in root.findall("link")}
+    unheld, zero_mass = _unheld(root, masses, children)
     links, massless, massless_root = [], [], False
     for element in root.findall("link"):
         name = str(element.get("name"))
-        mass = _mass_of(element, urdf_path)
+        mass = masses[name]
+        if name in zero_mass:
+            if name in children:
+                massless.append(name)
+            else:
+                massless_root = True
         links.append(
             LinkMass(
                 link_name=name,
@@ -138,6 +181,8 @@ def check_link_masses(urdf_path: Path, source: Path | None = None) -> MassCheck:
         massless_links=tuple(massless),
         massless_root=massless_root,
         findings=(),
+        zero_mass_links=tuple(sorted(zero_mass)),
+        unheld_joints=unheld,
     )
     if check.pinocchio_mass_kg <= 0.0:
         where = f"{source}: " if source is not None else ""
@@ -146,7 +191,17 @@ def check_link_masses(urdf_path: Path, source: Path | None = None) -> MassCheck:
             "with a positive <mass>); the robot cannot be simulated"
         )
     findings = []
-    if massless or massless_root:
+    without = [name for name in massless if name not in zero_mass]
+    root_without = massless_root and not any(name not in children for name in zero_mass)
+    if zero_mass:
+        findings.append(
+            f"{len(zero_mass)} link(s) with an <inertial> of mass 0 that pybullet and "
+            "pinocchio cannot hold (a root of mass 0 is fixed in pybullet; a joint moving "
+            "only such links has no inertia): the simulator and the model load them with "
+            f"{MASSLESS_LINK_MASS_KG * 1e3:g} g each: {_listed(sorted(zero_mass))}"
+        )
+    if without or root_without:
+        massless, massless_root = without, root_without
         count = len(massless) + int(massless_root)
         findings.append(
             f"{count} link(s) without <inertial>: pinocchio sees "
@@ -166,4 +221,80 @@ def check_link_masses(urdf_path: Path, source: Path | None = None) -> MassCheck:
         massless_links=check.massless_links,
         massless_root=check.massless_root,
         findings=tuple(findings),
+        zero_mass_links=check.zero_mass_links,
+        unheld_joints=check.unheld_joints,
     )
+
+
+#: How many link names a finding lists before it says how many more there are.
+_LISTED_NAMES = 8
+
+
+def _listed(names: list[str]) -> str:
+    shown = ", ".join(names[:_LISTED_NAMES])
+    return shown + (f" and {len(names) - _LISTED_NAMES} more" if len(names) > _LISTED_NAMES else "")
+
+
+def _unheld(
+    root: ET.Element, masses: dict[str, float | None], children: set[str]
+) -> tuple[tuple[str, ...], set[str]]:
+    """Moving joints with no mass beyond them, and the links of mass 0 to stand in for.
+
+    Returns:
+        The joints in file order, and the links with an ``<inertial>`` of mass 0
+        that are the root or lie beyond one of those joints.
+    """
+    below: dict[str, list[tuple[str, str, str]]] = {}
+    for joint in root.findall("joint"):
+        parent, child = joint.find("parent"), joint.find("child")
+        if parent is None or child is None:
+            continue
+        below.setdefault(str(parent.get("link")), []).append(
+            (str(joint.get("name")), str(joint.get("type")), str(child.get("link")))
+        )
+
+    def subtree(link: str) -> list[str]:
+        found, stack = [], [link]
+        while stack:
+            current = stack.pop()
+            found.append(current)
+            stack.extend(child for _, _, child in below.get(current, ()))
+        return found
+
+    unheld: list[str] = []
+    beyond_unheld: set[str] = set()
+    for hinges in below.values():
+        for joint_name, kind, child_link in hinges:
+            carried = subtree(child_link)
+            if kind not in _FIXED_JOINT_TYPES and not any(
+                (masses.get(n) or 0.0) > 0.0 for n in carried
+            ):
+                unheld.append(joint_name)
+                beyond_unheld.update(carried)
+    roots = {n for n in masses if n not in children}
+    zero_mass = {n for n, m in masses.items() if m is not None and m <= 0.0}
+    zero_mass &= roots | beyond_unheld
+    order = {str(j.get("name")): i for i, j in enumerate(root.findall("joint"))}
+    return tuple(sorted(unheld, key=order.__getitem__)), zero_mass
+
+
+def stand_in_inertias(pin: Any, model: Any, check: MassCheck) -> None:
+    """Give pinocchio's joints that move nothing of mass the simulator's stand-in.
+
+    Each of :attr:`MassCheck.unheld_joints` gets a body of
+    :data:`MASSLESS_LINK_MASS_KG` with :data:`MASSLESS_LINK_INERTIA_KGM2` about
+    each axis at its joint frame, as pybullet loads the link (so the joint has
+    an inertia to hold and both simulators weigh the same). A no-op for robots
+    whose every moving joint carries mass.
+
+    Args:
+        pin: The pinocchio module.
+        model: The pinocchio model (changed in place).
+        check: The URDF's mass check.
+    """
+    names = list(model.names)
+    for joint_name in check.unheld_joints:
+        if joint_name in names:
+            model.inertias[names.index(joint_name)] = pin.Inertia(
+                MASSLESS_LINK_MASS_KG, np.zeros(3), MASSLESS_LINK_INERTIA_KGM2 * np.eye(3)
+            )

@@ -30,6 +30,7 @@ from .description import (
     closest_names,
     load_robot_description,
 )
+from .masses import check_link_masses, stand_in_inertias
 
 __all__ = [
     "BASE_NQ",
@@ -394,6 +395,8 @@ def _build_model(pin: Any, description: RobotDescription) -> Any:
                 f"{model.joints[joint_id].nq} position coordinates; only 1-DoF joints "
                 "(revolute, prismatic) are supported"
             )
+    # Joints moving only links of mass 0 get the simulator's stand-in body (masses.py).
+    stand_in_inertias(pin, model, check_link_masses(description.urdf_path))
     if description.body_frame_rotation_rpy_rad is not None:
         _rotate_root(pin, model, body_rotation_in_root_link(description))
     return model

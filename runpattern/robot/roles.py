@@ -94,6 +94,9 @@ MIDDLE_FRACTION = 0.2
 _KIND_OF_AXIS = ("roll", "pitch", "yaw")
 #: A side token at the start (``l_``, ``LEFT_``) or inside (``_left``) a joint name.
 _SIDE_TOKEN = re.compile(r"(^(l|r|left|right)_)|(_(left|right)(?=_|$))", re.IGNORECASE)
+#: A CamelCase side prefix: one capital L or R before a capitalised word (Romeo's
+#: ``LShoulderPitch``, NAO's ``RHipYaw``; not ``LIDAR``).
+_CAMEL_SIDE_TOKEN = re.compile(r"^(?P<side>[LR])(?=[A-Z][a-z])")
 
 
 @dataclass(frozen=True)
@@ -152,7 +155,8 @@ class RoleTable:
 
 def role_from_name(joint_name: str) -> str:
     """A joint's name without its side token, lower case (``L_WRIST_Y`` → ``wrist_y``)."""
-    return _SIDE_TOKEN.sub("", joint_name).strip("_").lower() or joint_name.lower()
+    stripped = _CAMEL_SIDE_TOKEN.sub("", _SIDE_TOKEN.sub("", joint_name))
+    return stripped.strip("_").lower() or joint_name.lower()
 
 
 def axis_kind(axis_in_body: Sequence[float] | FloatArray) -> str | None:
@@ -418,6 +422,9 @@ def _axes_and_origins(
 
 def _side_of(joint_name: str) -> str:
     lowered = joint_name.lower()
+    camel = _CAMEL_SIDE_TOKEN.match(joint_name)
+    if camel is not None:
+        return "left" if camel.group("side") == "L" else "right"
     if lowered.startswith(("l_", "left_")) or "_left" in lowered:
         return "left"
     if lowered.startswith(("r_", "right_")) or "_right" in lowered:

@@ -22,7 +22,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from runpattern.robot.masses import check_link_masses
+from runpattern.robot.masses import (
+    MASSLESS_LINK_INERTIA_KGM2,
+    MASSLESS_LINK_MASS_KG,
+    check_link_masses,
+)
 from runpattern.robot.model import body_rotation_in_root_link
 
 from .contact import FootContact
@@ -62,14 +66,6 @@ DEFAULT_SOLVER_ITERATIONS = 50
 
 STANDARD_GRAVITY_M_S2 = 9.81
 """Gravitational acceleration in [m/s^2]."""
-
-MASSLESS_LINK_MASS_KG = 1e-3
-"""Mass in [kg] given to a link without ``<inertial>`` (pinocchio sees 0, pybullet
-would load 1 kg): a base of mass 0 is fixed in pybullet, and links of mass 0 made
-the multibody diverge; the totals then differ by this much per such link."""
-
-MASSLESS_LINK_INERTIA_KGM2 = 1e-6
-"""Principal inertia in [kg·m²] given to such a link about each axis (pybullet: 1)."""
 
 
 @dataclass(frozen=True)

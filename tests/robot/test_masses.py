@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -97,5 +98,94 @@ def test_the_backend_loads_a_link_without_inertial_nearly_massless(biped: Path):
         assert backend.robot_mass_kg == pytest.approx(
             robot.total_mass_kg + MASSLESS_LINK_MASS_KG, abs=1e-9
         )
+    finally:
+        backend.close()
+
+
+def _zero_mass_variant(biped: Path) -> Path:
+    """The biped under a root link of ``<inertial>`` mass 0, with a mass-0 finger on a hinge.
+
+    As Romeo's URDF: ``base_link`` (mass 0) carries the pelvis on a fixed joint, and
+    finger links of mass 0 hang on revolute joints.
+    """
+    text = (biped.parent / "biped.urdf").read_text()
+    zero = (
+        '<inertial><origin xyz="0 0 0"/><mass value="0"/>'
+        '<inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial>'
+    )
+    extra = (
+        f'<link name="base_link">{zero}</link>'
+        '<joint name="waist" type="fixed"><parent link="base_link"/><child link="pelvis"/></joint>'
+        f'<link name="finger1">{zero}</link><link name="finger2">{zero}</link>'
+        '<joint name="finger_a" type="revolute"><parent link="pelvis"/><child link="finger1"/>'
+        '<origin xyz="0 0 0.1"/><axis xyz="0 1 0"/>'
+        '<limit lower="0" upper="1" effort="0" velocity="0"/></joint>'
+        '<joint name="finger_b" type="revolute"><parent link="finger1"/><child link="finger2"/>'
+        '<origin xyz="0.02 0 0"/><axis xyz="0 1 0"/>'
+        '<limit lower="0" upper="1" effort="0" velocity="0"/></joint>'
+    )
+    (biped.parent / "biped.urdf").write_text(text.replace("</robot>", extra + "</robot>"))
+    data = yaml.safe_load(biped.read_text())
+    data["body_frame"] = "base_link"
+    biped.write_text(yaml.safe_dump(data))
+    return biped
+
+
+def test_links_of_inertial_mass_zero_that_cannot_be_held_are_listed(biped: Path):
+    check = check_link_masses(_zero_mass_variant(biped).parent / "biped.urdf")
+    assert check.massless_root  # a root of mass 0 would be fixed in pybullet
+    assert check.massless_links == ("imu", "finger1", "finger2")
+    assert check.zero_mass_links == ("base_link", "finger1", "finger2")
+    assert check.unheld_joints == ("finger_a", "finger_b")
+    assert any("base_link" in finding and "1 g" in finding for finding in check.findings)
+
+
+def test_zero_mass_links_on_fixed_joints_are_left_alone():
+    # HRP1's sole and wrist frames have <inertial> mass 0 on fixed joints: merged, fine.
+    repo = Path(__file__).resolve().parents[2]
+    check = check_link_masses(repo / "robots" / "hrp1" / "hrp1.urdf")
+    assert check.zero_mass_links == () and check.unheld_joints == ()
+
+
+def test_a_joint_moving_only_mass_zero_links_gets_the_stand_in_inertia(biped: Path):
+    from runpattern.robot.masses import MASSLESS_LINK_INERTIA_KGM2, MASSLESS_LINK_MASS_KG
+
+    robot = RobotModel.load(_zero_mass_variant(biped))
+    # finger_b: its own 1e-6 kg·m²; finger_a also carries finger2's 1 g at 0.02 m.
+    expected = {
+        "finger_b": MASSLESS_LINK_INERTIA_KGM2,
+        "finger_a": 2 * MASSLESS_LINK_INERTIA_KGM2 + MASSLESS_LINK_MASS_KG * 0.02**2,
+    }
+    pin = pytest.importorskip("pinocchio")
+    q = robot.zero_configuration()
+    inertia = pin.crba(robot.model, robot.data, q)
+    for name, value in expected.items():
+        column = 6 + robot.joint_index(name)
+        assert inertia[column, column] == pytest.approx(value, rel=1e-9)
+    two_fingers_kg = 2 * MASSLESS_LINK_MASS_KG
+    assert robot.total_mass_kg == pytest.approx(BIPED_MASS_KG + two_fingers_kg, abs=1e-12)
+
+
+def test_the_backend_does_not_fix_a_root_of_mass_zero(biped: Path):
+    from runpattern.sim.backend import MASSLESS_LINK_MASS_KG, robot_load_spec
+    from runpattern.sim.pybullet_backend import PybulletBackend
+
+    robot = RobotModel.load(_zero_mass_variant(biped))
+    backend = PybulletBackend()
+    try:
+        backend.load_robot(robot_load_spec(robot.description, None))
+        # imu, base_link, finger1, finger2 at 1 g each, over the biped's 22 kg.
+        assert backend.robot_mass_kg == pytest.approx(
+            BIPED_MASS_KG + 4 * MASSLESS_LINK_MASS_KG, abs=1e-9
+        )
+        # Held 2 m above the ground: a fixed base stays, a free one falls 0.5·g·t².
+        start_m = 2.0
+        backend.reset((0.0, 0.0, start_m), (0.0, 0.0, 0.0, 1.0), np.zeros(len(robot.joint_names)))
+        steps = 100
+        for _ in range(steps):
+            backend.step()
+        drop_m = start_m - backend.base_state().position_in_world[2]
+        # Semi-implicit Euler at dt = 1 ms: g·dt²·n(n+1)/2; within 1 mm.
+        assert drop_m == pytest.approx(9.81 * 1e-6 * steps * (steps + 1) / 2, abs=1e-3)
     finally:
         backend.close()

@@ -103,6 +103,17 @@ def test_arm_roles_and_the_name_fallback():
     assert role_from_name("arm_left_3_joint") == "arm_3_joint"
 
 
+def test_a_camel_case_side_prefix_is_a_side_token():
+    # Romeo (and NAO) name joints LShoulderPitch / RWristYaw: one role for both sides.
+    from runpattern.robot.roles import _side_of
+
+    assert role_from_name("LShoulderPitch") == role_from_name("RShoulderPitch") == "shoulderpitch"
+    assert (_side_of("LWristYaw"), _side_of("RWristYaw")) == ("left", "right")
+    # Not a side: a capitalised acronym, a lone letter, a centre joint.
+    assert role_from_name("LIDAR_joint") == "lidar_joint" and _side_of("LIDAR_joint") == "center"
+    assert role_from_name("TrunkYaw") == "trunkyaw" and _side_of("TrunkYaw") == "center"
+
+
 HIP_ORDERS = {
     "hrp1": ("hip_yaw", "hip_roll", "hip_pitch"),
     "talos": ("hip_yaw", "hip_roll", "hip_pitch"),
