@@ -43,11 +43,12 @@ from .description import (
     robot_description_from_mapping,
 )
 from .model import RobotModel, import_pinocchio
-from .roles import arm_roles_from_geometry, find_joint_roles
+from .roles import arm_roles_from_geometry, axis_kind, find_joint_roles
 from .sole import sole_rectangle
 from .stance import leg_geometry, stance_at
 
 __all__ = [
+    "ARM_HANG_TOLERANCE_RAD",
     "ARM_MIN_LATERAL_M",
     "DEFAULT_LEG_LENGTH_FRACTION",
     "init_robot_yaml",
@@ -59,6 +60,11 @@ __all__ = [
 DEFAULT_LEG_LENGTH_FRACTION = 0.75
 #: Smallest lateral distance of an arm joint from the sagittal plane, in [m].
 ARM_MIN_LATERAL_M = 0.05
+#: An arm whose upper arm (shoulder to elbow, or to the wrist without an elbow) is
+#: farther than this from hanging straight down (about the shoulder-pitch axis) in the
+#: zero pose is given a nominal shoulder pitch that hangs it, in [rad] (Romeo's arms
+#: point forward at zero: 1.64 rad).
+ARM_HANG_TOLERANCE_RAD = 0.35
 #: How many folders above the URDF's are searched for ``package://`` packages.
 _PACKAGE_SEARCH_DEPTH = 4
 #: Links whose origins differ in height by less than this count as level, in [m].
@@ -297,7 +303,39 @@ def _arm_entry(model: Any, data: Any, chain: list[int], children: dict[str, str]
         joints, np.array(axes), np.array(origins), wrist_position, [True] * len(joints)
     )
     swing = [joints[roles.index(r)] for r in ("shoulder_pitch", "elbow") if r in roles]
-    return {"joints": joints, "swing_joints": swing or joints[:1], "wrist_frame": wrist}
+    entry: dict[str, Any] = {
+        "joints": joints,
+        "swing_joints": swing or joints[:1],
+        "wrist_frame": wrist,
+    }
+    # The first swing joint (the shoulder pitch, or the arm's first joint when no elbow
+    # is found) hangs the arm if it turns about the body's y.
+    i = joints.index(entry["swing_joints"][0])
+    if axis_kind(axes[i]) == "pitch":
+        # The upper arm: shoulder to elbow (to the wrist when no elbow is found).
+        end = origins[roles.index("elbow")] if "elbow" in roles else wrist_position
+        angle = _hanging_angle_rad(axes[i], end - origins[i])
+        if abs(angle) > ARM_HANG_TOLERANCE_RAD:
+            q_index = model.joints[chain[i]].idx_q
+            lower = float(model.lowerPositionLimit[q_index])
+            upper = float(model.upperPositionLimit[q_index])
+            entry["nominal_rad"] = {joints[i]: _round(float(np.clip(angle, lower, upper)))}
+    return entry
+
+
+def _hanging_angle_rad(axis: np.ndarray, shoulder_to_wrist_m: np.ndarray) -> float:
+    """The turn about ``axis`` that brings the shoulder-to-wrist line straight down, in [rad].
+
+    Both the line and the downward direction are projected on the plane normal to
+    the axis; the angle is signed by the right-hand rule about the axis.
+    """
+    unit = axis / np.linalg.norm(axis)
+    line = shoulder_to_wrist_m - unit * float(unit @ shoulder_to_wrist_m)
+    down = np.array([0.0, 0.0, -1.0])
+    down = down - unit * float(unit @ down)
+    if np.linalg.norm(line) < _SAME_HEIGHT_M or np.linalg.norm(down) < _SAME_HEIGHT_M:
+        return 0.0
+    return float(math.atan2(float(unit @ np.cross(line, down)), float(line @ down)))
 
 
 def _local_axis(model: Any, joint: int) -> np.ndarray:
