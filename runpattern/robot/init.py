@@ -284,7 +284,9 @@ def init_robot_yaml(
     header = (
         f"# First robot.yaml for {urdf.name}, written by `runpattern robot init`: read and edit.\n"
         f"# Nominal stance for l0 = {leg_length_m:g} m: CoM {stance.com_height_m:.4f} m above "
-        f"the soles.\n# Check it with `runpattern robot check`.\n"
+        f"the soles.\n# A URDF carries no rotor inertia: if the drives are known, add "
+        f"`actuators: actuators.yaml`\n# (docs/robots.md); without it the gains are derived "
+        f"on the links alone.\n# Check it with `runpattern robot check`.\n"
     )
     return header + yaml.safe_dump(raw, sort_keys=False, default_flow_style=None, width=100)
 
