@@ -35,23 +35,36 @@ import yaml
 
 from runpattern.errors import RobotDescriptionError
 
-from .description import SIDES, read_urdf_names, robot_description_from_mapping
+from .description import (
+    SIDES,
+    package_share_dir,
+    python_package_dir,
+    read_urdf_names,
+    robot_description_from_mapping,
+)
 from .model import RobotModel, import_pinocchio
-from .roles import arm_roles_from_geometry, find_joint_roles
+from .roles import arm_roles_from_geometry, axis_kind, find_joint_roles
 from .sole import sole_rectangle
 from .stance import leg_geometry, stance_at
 
 __all__ = [
+    "ARM_HANG_TOLERANCE_RAD",
     "ARM_MIN_LATERAL_M",
     "DEFAULT_LEG_LENGTH_FRACTION",
     "init_robot_yaml",
     "package_dirs_for",
+    "urdf_entry_for",
 ]
 
 #: Default l0 as a fraction of the longest reachable l (HRP1: 0.521 of 0.72 m).
 DEFAULT_LEG_LENGTH_FRACTION = 0.75
 #: Smallest lateral distance of an arm joint from the sagittal plane, in [m].
 ARM_MIN_LATERAL_M = 0.05
+#: An arm whose upper arm (shoulder to elbow, or to the wrist without an elbow) is
+#: farther than this from hanging straight down (about the shoulder-pitch axis) in the
+#: zero pose is given a nominal shoulder pitch that hangs it, in [rad] (Romeo's arms
+#: point forward at zero: 1.64 rad).
+ARM_HANG_TOLERANCE_RAD = 0.35
 #: How many folders above the URDF's are searched for ``package://`` packages.
 _PACKAGE_SEARCH_DEPTH = 4
 #: Links whose origins differ in height by less than this count as level, in [m].
@@ -68,6 +81,48 @@ def package_dirs_for(urdf_path: Path) -> list[Path]:
         if any((folder / package).is_dir() for package in packages) and folder not in found:
             found.append(folder)
     return found
+
+
+def urdf_entry_for(urdf_path: Path) -> tuple[dict[str, str], Path] | None:
+    """The URDF as a path inside an installed package, if it lies in one.
+
+    A URDF under ``share/<distribution>/`` of an installed distribution (cmeel data
+    packages such as example-robot-data) becomes ``{package_share, path}``; one
+    inside an installed Python package becomes ``{python_package, path}``. Either
+    form keeps the ``robot.yaml`` valid wherever the environment lives (a path
+    into a virtual environment does not survive another checkout).
+
+    Args:
+        urdf_path: The URDF file, resolved.
+
+    Returns:
+        The ``urdf:`` entry and the package folder it adds to the package folders
+        (so ``package_dirs`` need not repeat it), or None outside any package.
+    """
+    folders = list(urdf_path.parents)
+    for folder in folders:
+        if folder.parent.name == "share":
+            try:
+                share = package_share_dir(folder.name)
+            except RobotDescriptionError:
+                continue
+            if share.resolve() == folder:
+                entry = {"package_share": folder.name, "path": _posix(urdf_path, folder)}
+                return entry, folder.parent
+    for folder in reversed(folders):
+        if not folder.name.isidentifier() or not (folder / "__init__.py").is_file():
+            continue
+        try:
+            package = python_package_dir(folder.name)
+        except RobotDescriptionError:
+            continue
+        if package == folder:
+            return {"python_package": folder.name, "path": _posix(urdf_path, folder)}, folder.parent
+    return None
+
+
+def _posix(path: Path, folder: Path) -> str:
+    return path.relative_to(folder).as_posix()
 
 
 def _child_links(urdf_path: Path) -> dict[str, str]:
@@ -219,12 +274,19 @@ def init_robot_yaml(
     stance = stance_at(robot, roles, leg_length_m)
     raw["stance"] = {"foot_spacing_m": _round(spacing), "knee_bend_rad": stance.knee_bend_rad}
     raw["pendulum"] = {"height_offset_m": stance.height_offset_m}
-    raw["urdf"] = _path_text(urdf, base)
+    packaged = urdf_entry_for(urdf)
+    if packaged is None:
+        raw["urdf"] = _path_text(urdf, base)
+    else:
+        raw["urdf"], added = packaged
+        package_dirs = [d for d in package_dirs if d != added]
     raw["package_dirs"] = [_path_text(d, base) for d in package_dirs]
     header = (
         f"# First robot.yaml for {urdf.name}, written by `runpattern robot init`: read and edit.\n"
         f"# Nominal stance for l0 = {leg_length_m:g} m: CoM {stance.com_height_m:.4f} m above "
-        f"the soles.\n# Check it with `runpattern robot check`.\n"
+        f"the soles.\n# A URDF carries no rotor inertia: if the drives are known, add "
+        f"`actuators: actuators.yaml`\n# (docs/robots.md); without it the gains are derived "
+        f"on the links alone.\n# Check it with `runpattern robot check`.\n"
     )
     return header + yaml.safe_dump(raw, sort_keys=False, default_flow_style=None, width=100)
 
@@ -243,7 +305,39 @@ def _arm_entry(model: Any, data: Any, chain: list[int], children: dict[str, str]
         joints, np.array(axes), np.array(origins), wrist_position, [True] * len(joints)
     )
     swing = [joints[roles.index(r)] for r in ("shoulder_pitch", "elbow") if r in roles]
-    return {"joints": joints, "swing_joints": swing or joints[:1], "wrist_frame": wrist}
+    entry: dict[str, Any] = {
+        "joints": joints,
+        "swing_joints": swing or joints[:1],
+        "wrist_frame": wrist,
+    }
+    # The first swing joint (the shoulder pitch, or the arm's first joint when no elbow
+    # is found) hangs the arm if it turns about the body's y.
+    i = joints.index(entry["swing_joints"][0])
+    if axis_kind(axes[i]) == "pitch":
+        # The upper arm: shoulder to elbow (to the wrist when no elbow is found).
+        end = origins[roles.index("elbow")] if "elbow" in roles else wrist_position
+        angle = _hanging_angle_rad(axes[i], end - origins[i])
+        if abs(angle) > ARM_HANG_TOLERANCE_RAD:
+            q_index = model.joints[chain[i]].idx_q
+            lower = float(model.lowerPositionLimit[q_index])
+            upper = float(model.upperPositionLimit[q_index])
+            entry["nominal_rad"] = {joints[i]: _round(float(np.clip(angle, lower, upper)))}
+    return entry
+
+
+def _hanging_angle_rad(axis: np.ndarray, shoulder_to_wrist_m: np.ndarray) -> float:
+    """The turn about ``axis`` that brings the shoulder-to-wrist line straight down, in [rad].
+
+    Both the line and the downward direction are projected on the plane normal to
+    the axis; the angle is signed by the right-hand rule about the axis.
+    """
+    unit = axis / np.linalg.norm(axis)
+    line = shoulder_to_wrist_m - unit * float(unit @ shoulder_to_wrist_m)
+    down = np.array([0.0, 0.0, -1.0])
+    down = down - unit * float(unit @ down)
+    if np.linalg.norm(line) < _SAME_HEIGHT_M or np.linalg.norm(down) < _SAME_HEIGHT_M:
+        return 0.0
+    return float(math.atan2(float(unit @ np.cross(line, down)), float(line @ down)))
 
 
 def _local_axis(model: Any, joint: int) -> np.ndarray:
