@@ -25,9 +25,15 @@ gait:
   step_width: 0.15       # iCub foot spacing [m]
   swing_height: 0.05     # [m]
 pattern:
-  ramp_steps: 6
+  ramp_steps: 10         # the paper's 10: at 6 the speed-up turned the trunk 6.4 deg (at 2.57 s)
   hold_steps: 30
   start_time: 0.13       # [s]
   sample_rate: 1000      # [Hz]
 sim:
   controller: stabilised
+  stabilised:
+    # Eq. 14's steady-state shortfall on this robot: commanded 1.06 x 0.8 m/s (the
+    # default factor, HRP1's) it ran 0.771 m/s, Froude 0.139 < 0.14; 1.10 x: 0.801 m/s.
+    # What is left of the shortfall: the swing foot still lands about 1 cm ahead of the
+    # law's target (docs/robots.md, iCub).
+    speed_scale: 1.10

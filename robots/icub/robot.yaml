@@ -42,3 +42,22 @@ arms:
     nominal_rad: {r_shoulder_pitch: -0.3}  # arms 17 deg forward: the shoulder pitches only 10 deg back
 stance: {foot_spacing_m: 0.150261, knee_bend_rad: -0.8142278304148143}
 pendulum: {height_offset_m: 0.1259460666368154}  # CoM 0.5259 m above the soles at l0 = 0.40 m
+# The stabilised run's swing legs (docs/robots.md, iCub). The rule's gains are scaled
+# down to the coupled bound set by the light pelvis (hip and torso pitches on a root link
+# of about 0.02 kg·m²: λ_max(dt·M⁻¹·Kv) = 1), and the scaling also took the knee, which
+# barely takes part in that mode, from the rule's 100 rad/s, ζ 0.5 to 42.7 rad/s, ζ 0.21
+# (kp 175 N·m/rad, kv 1.75 N·m·s/rad on I = 0.096 kg·m²): too soft for a 0.28 s swing
+# (1/(ζ·ω_n) = 0.11 s). The swing foot overshot its reference by 2.9 cm, landed 4.6 cm
+# ahead of the placement law's target, and the run went 0.632 m/s for 0.771 planned.
+# Knee: the rule's own numbers before the scaling, kp = I·(100 rad/s)², kv = 2·0.5·I·100.
+# Hip yaw: the swing leg holds its foot along the course against the trunk's yaw; at the
+# derived 293 N·m/rad, 2.9 N·m·s/rad (I = 0.053 kg·m²) the first flight turned the trunk
+# by 5.3°, with 600 / 6 by 3.7°, with 1000 / 10 (ω_n 137 rad/s, ζ 0.69) by 2.8° (each
+# measured with `--set sim.gains.hip_yaw...`, knee as here). The other rule-derived joints
+# are then scaled to the coupled bound around these (hip roll 2349 -> 1376, hip pitch
+# 849 -> 715 N·m/rad): λ_max(dt·M⁻¹·Kv) = 1.00, λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv) =
+# 2.10 (bounds 2 and 4; the hip yaw alone kv·dt/I_eff = 0.67, I_eff = 0.0148 kg·m²).
+stabilised_run:
+  joint_gains:
+    knee: {kp: 1000.0, kv: 10.0}     # [N·m/rad], [N·m·s/rad]
+    hip_yaw: {kp: 1000.0, kv: 10.0}  # [N·m/rad], [N·m·s/rad]
