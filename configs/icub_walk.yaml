@@ -27,11 +27,24 @@ pattern:
   sample_rate: 1000        # [Hz]
 sim:
   controller: stabilised
-  # The stabiliser's stance-ankle damping (HRP1: 1000 N·m·s/rad at full load on a
-  # 0.15 kg·m² ankle, rotor included) is bounded here by the light feet: the
-  # ankles' own inertia is 0.009-0.026 kg·m² (no rotors), kv·dt/I < 2 leaves about
-  # 9 N·m·s/rad over the derived PD (`runpattern robot check`).
-  walk_ankle_kv: 8.0       # [N·m·s/rad], at full load
+  # No walk_ankle_kv: the stabiliser derives the stance-ankle damping from the inertia
+  # the loaded ankle drives, the body's m·h² about it (the former 8 N·m·s/rad came from
+  # the light foot's own 0.009-0.026 kg·m², which bounds it only while the foot is free).
+  # Stiff stance joints, as configs/hrp1_walk.yaml: eq. 23 carries the weight by its
+  # stiffness alone (no gravity feedforward). With the derived gains (knee 175, hip pitch
+  # 849 N·m/rad) the standing knee sagged 0.08 rad in 0.4 s under its 16 N·m share of the
+  # weight, the trunk pitched back and the robot fell over at 0.675 s, before the walk's
+  # start at 2.0 s. At 1e4 N·m/rad that load is 1.6 mrad (3 mrad in single support).
+  # The damping is bounded by the light pelvis (hip and torso pitches on a root link of
+  # about 0.02 kg·m²): with these, λ_max(dt·M⁻¹·Kv) = 1.06 (bound 2) and
+  # λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv) = 3.25 (bound 4).
+  gains:
+    hip_yaw: {kp: 2000.0, kv: 3.0}
+    hip_roll: {kp: 10000.0, kv: 8.0}
+    hip_pitch: {kp: 10000.0, kv: 8.0}
+    knee: {kp: 10000.0, kv: 8.0}
+    ankle_pitch: {kp: 3000.0, kv: 3.0}
+    ankle_roll: {kp: 3000.0, kv: 3.0}
   # Trunk attitude feedback on the stance hips (HRP1: 5000 N·m/rad, 500 N·m·s/rad):
   # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
   walk_attitude_kp: 500.0  # [N·m/rad]
