@@ -7,7 +7,8 @@
 # 0.41 m a leg is 2 mm out of reach; HRP1 runs at 0.521 of 0.72 m). The paper's
 # support time scaled by sqrt(0.435 / 0.72) = 0.78 (the pendulum's time scale for
 # the shorter leg); flight 0.07 s (alpha = 14 mm; 0.09 s: 17 mm, past the window).
-# Speed 0.8 m/s: Froude number v^2/(g l_leg) = 0.8^2/(9.81 * 0.435) = 0.150.
+# Speed 0.8 m/s: Froude number v^2/(g l_leg) = 0.8^2/(9.81 * 0.435) = 0.150; with the
+# controller's speed_scale below it runs 0.816 m/s (Froude 0.156, docs/robots.md).
 # start_time: the start's vertical quintic ends at the first support's lowest
 # point with the pendulum's upward acceleration alpha*omega^2; it descends
 # monotonically (no rise above l0) only if omega * start_time <= sqrt(20), i.e.
