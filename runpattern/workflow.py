@@ -33,7 +33,11 @@ from runpattern.robot.roles import RoleTable, find_joint_roles
 from runpattern.robot.sole import sole_rectangles
 from runpattern.robot.stance import leg_geometry
 from runpattern.side import SIDES
-from runpattern.sim.backend import MASSLESS_LINK_MASS_KG, robot_load_spec
+from runpattern.sim.backend import (
+    MASSLESS_LINK_MASS_KG,
+    links_left_out_of_simulation,
+    robot_load_spec,
+)
 from runpattern.sim.controllers.base import Controller, JointReferences
 from runpattern.sim.controllers.factory import (
     ControllerInputs,
@@ -472,9 +476,16 @@ def _mass_fields(plan: SimulationPlan) -> dict[str, object]:
     """Links without ``<inertial>`` (loaded nearly massless) and the mass pinocchio sees."""
     masses = plan.masses
     root = plan.robot.description.urdf_names.root_link
-    links = [*([root] if masses.massless_root else []), *masses.massless_links]
-    return {
+    left_out = links_left_out_of_simulation(plan.robot.description)
+    links = [
+        *([root] if masses.massless_root else []),
+        *(name for name in masses.massless_links if name not in left_out),
+    ]
+    fields: dict[str, object] = {
         "robot_mass_pinocchio_kg": plan.robot.total_mass_kg,
         "massless_links": links,
         "massless_link_mass_kg": MASSLESS_LINK_MASS_KG if links else None,
     }
+    if left_out:  # only a URDF at pybullet's link limit: the key is absent otherwise
+        fields["links_left_out_of_simulation"] = list(left_out)
+    return fields

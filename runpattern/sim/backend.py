@@ -31,6 +31,7 @@ from runpattern.robot.model import body_rotation_in_root_link
 
 from .contact import FootContact
 from .rotor_inertia import GearedRotor, geared_rotors
+from .urdf_prune import urdf_within_link_limit
 
 if TYPE_CHECKING:
     from runpattern.robot.actuators import ActuatorTable
@@ -47,6 +48,7 @@ __all__ = [
     "RobotLoadSpec",
     "SimSettings",
     "SoleRectangle",
+    "links_left_out_of_simulation",
     "robot_load_spec",
 ]
 
@@ -156,6 +158,17 @@ def robot_load_spec(
         body_rotation_in_root_xyzw=_quaternion_xyzw(body_rotation_in_root_link(description)),
         package_dirs=tuple(description.package_dirs),
     )
+
+
+def links_left_out_of_simulation(description: RobotDescription) -> tuple[str, ...]:
+    """Empty frame links the simulator's copy of the URDF leaves out (sorted).
+
+    Non-empty only for a URDF at pybullet's link limit (see
+    :mod:`runpattern.sim.urdf_prune`); the same rule the backend loads with.
+    """
+    left, right = description.legs
+    text = description.urdf_path.read_text(encoding="utf-8")
+    return urdf_within_link_limit(text, (_link_of(left.sole), _link_of(right.sole))).removed_links
 
 
 def _link_of(frame: FrameSpec) -> str:

@@ -20,8 +20,10 @@ from runpattern.robot.gains import (
 )
 from runpattern.robot.model import RobotModel
 from runpattern.robot.roles import find_joint_roles
+from runpattern.sim.backend import MASSLESS_LINK_MASS_KG
+from runpattern.sim.urdf_prune import PYBULLET_MAX_LINKS
 from runpattern.spec import load_spec, resolve_robot_path
-from runpattern.workflow import plan_simulation, run_plan
+from runpattern.workflow import plan_simulation, run_plan, summary_document
 
 pytest.importorskip("icub_models")
 
@@ -76,6 +78,17 @@ def test_icub_stands_on_its_walk_gains() -> None:
 def test_icub_runs_its_first_steps_without_falling() -> None:
     path = ROOT / "configs" / "icub_run.yaml"
     spec = load_spec(path, [f"sim.duration={SHORT_RUN_S}", "sim.snapshots=0", "sim.gif_frames=0"])
-    result = run_plan(plan_simulation(spec, path, resolve_robot_path(spec, path)))
+    plan = plan_simulation(spec, path, resolve_robot_path(spec, path))
+    result = run_plan(plan)
     assert result.fall is None
     assert result.summary.steps >= 4  # touchdowns after the start
+    # Its 213-link URDF is past pybullet's limit: the empty frames are left out of the
+    # simulation, and pybullet's mass is pinocchio's plus 1 g per massless link it loaded.
+    summary = summary_document(plan, result)
+    left_out = summary["links_left_out_of_simulation"]
+    assert isinstance(left_out, list) and len(left_out) > 213 - PYBULLET_MAX_LINKS
+    massless = summary["massless_links"]
+    assert isinstance(massless, list) and not set(massless) & set(left_out)
+    assert summary["robot_mass_kg"] == pytest.approx(
+        plan.robot.total_mass_kg + MASSLESS_LINK_MASS_KG * len(massless), abs=1e-9
+    )
