@@ -24,6 +24,7 @@ __all__ = [
     "SimulationError",
     "SpecError",
     "bounded_repr",
+    "reach_miss_text",
 ]
 
 #: Longest text of a value an error message quotes, in [characters]; longer ones are cut.
@@ -117,8 +118,19 @@ class ReachError(KinematicsError):
         extra = f" ({detail})" if detail else ""
         super().__init__(
             f"{limb} cannot reach its target at t = {time_s:.4f} s: "
-            f"{excess_m * 1e3:.1f} mm out of reach{extra}"
+            f"{reach_miss_text(excess_m)} out of reach{extra}"
         )
+
+
+#: Below this miss [m] a reach error gives micrometres (0.1 mm would print as "0.0 mm").
+_MICROMETRE_BELOW_M = 1e-4
+
+
+def reach_miss_text(excess_m: float) -> str:
+    """A reach miss with meaningful digits: ``2.3 mm``, or ``41.7 µm`` below 0.1 mm."""
+    if abs(excess_m) >= _MICROMETRE_BELOW_M:
+        return f"{excess_m * 1e3:.1f} mm"
+    return f"{excess_m * 1e6:.3g} µm"
 
 
 class SimulationError(RunpatternError):

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from runpattern.errors import SimulationError, SpecError
+from runpattern.errors import RobotDescriptionError, SimulationError, SpecError
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
 from runpattern.kinematics.whole_body import JointTrajectory, WholeBodyKinematics
 from runpattern.pattern.gaits import GaitSolution
@@ -209,6 +209,8 @@ def _check_controller(
     try:
         controller_gains(settings.controller, inputs)
     except SimulationError as error:
+        if not spec.sim.gains:  # the robot's own gains (the message says from where)
+            raise RobotDescriptionError(f"{robot.description.source_path}: {error}") from None
         keys = sorted(spec.sim.gains)
         raise SpecError("sim.gains", keys, str(error)) from None
     if settings.controller.kind is ControllerKind.STABILISED:

@@ -66,11 +66,13 @@ __all__ = [
     "GainTable",
     "centroidal_inertia_kgm2",
     "check_coupled_stability",
+    "check_gain_stability",
     "check_pd_stability",
     "coupled_pd_numbers",
     "derive_balance_gains",
     "derive_gains",
     "discrete_pd_eigenvalues",
+    "gain_source_text",
     "gains_from_inertia",
     "gravity_stiffness_floor",
     "joint_inertias_kgm2",
@@ -523,12 +525,23 @@ def check_coupled_stability(
     kp_Nm_rad: FloatArray,
     kv_Nms_rad: FloatArray,
     dt_s: float,
+    sources: tuple[str, ...] | list[str] | None = None,
 ) -> None:
     """Refuse joint PDs that diverge together (:func:`coupled_pd_numbers`).
 
+    Args:
+        joint_names: The actuated joints, in the order of the gains.
+        mass_matrix: M (nv, nv), free base first.
+        kp_Nm_rad: Stiffness of each joint.
+        kv_Nms_rad: Damping of each joint.
+        dt_s: Step in [s].
+        sources: Where each joint's gain came from (:func:`gain_source_text`), for
+            the message; None leaves it out.
+
     Raises:
         RobotDescriptionError: λ_max(dt·M⁻¹·Kv) ≥ 2 or λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv)
-            ≥ 4; the message names the joints that take the largest part in the mode.
+            ≥ 4; the message names the joints that take the largest part in the mode
+            (and where their gains came from).
     """
     a, b = coupled_pd_numbers(mass_matrix, kp_Nm_rad, kv_Nms_rad, dt_s)
     if b < _DAMPING_BOUND and a + 2.0 * b < _SUM_BOUND:
@@ -536,11 +549,81 @@ def check_coupled_stability(
     inverse = np.linalg.inv(mass_matrix)[6:, 6:]
     root = np.sqrt(np.asarray(kv_Nms_rad, dtype=float))
     vector = np.linalg.eigh(root[:, None] * inverse * root[None, :])[1][:, -1]
-    joints = [joint_names[i] for i in np.argsort(-(vector**2))[:4]]
+    order = np.argsort(-(vector**2))[:4]
+    if sources is None:
+        joints = [joint_names[i] for i in order]
+    else:
+        joints = [f"{joint_names[i]} (gain from {sources[i]})" for i in order]
     raise RobotDescriptionError(
         f"joints {', '.join(joints)}: PD unstable together at dt = {dt_s:.4g} s: "
         f"λ_max(dt·M⁻¹·Kv) = {b:.4g} (bound 2), λ_max(dt²·M⁻¹·Kp) + 2·λ_max(dt·M⁻¹·Kv) = "
         f"{a + 2.0 * b:.4g} (bound 4); lower their kv"
+    )
+
+
+#: What each :attr:`DerivedGain.source` means, for messages (user overrides are ``sim.gains``).
+_SOURCE_TEXT = {
+    "rule": "derived from the joint's inertia",
+    "rule (coupled)": "derived from the joint's inertia, scaled to the coupled bound",
+    "robot.yaml joint": "robot.yaml gains: (by joint name)",
+    "robot.yaml role": "robot.yaml gains: (by role)",
+    "robot.yaml stabilised_run joint": "robot.yaml stabilised_run.joint_gains (by joint name)",
+    "robot.yaml stabilised_run role": "robot.yaml stabilised_run.joint_gains (by role)",
+    "sim.gains": "the spec's sim.gains",
+}
+
+
+def gain_source_text(source: str) -> str:
+    """Where a gain came from, in words (``rule`` → derived from the joint's inertia)."""
+    return _SOURCE_TEXT.get(source, source)
+
+
+def check_gain_stability(
+    robot: RobotModel,
+    roles: RoleTable,
+    table: GainTable,
+    chosen: Mapping[str, tuple[float, float, str]] | None = None,
+    *,
+    with_rotors: bool = True,
+) -> None:
+    """The stability checks ``simulate`` runs before any work, and ``robot check`` reports.
+
+    Every joint alone (:func:`check_pd_stability`) and all joints together
+    (:func:`check_coupled_stability`, on M at the nominal stance), at the table's
+    step. ``robot check`` and the controller factory call this one function, so
+    "checked stable" in the one means ``simulate`` accepts the same gains.
+
+    Args:
+        robot: The loaded robot.
+        roles: Its joint roles.
+        table: The robot's gains (derived, ``robot.yaml`` over them).
+        chosen: Joint name → (kp [N·m/rad], kv [N·m·s/rad], source) over the
+            table's entries (the spec's ``sim.gains``, source ``sim.gains``).
+        with_rotors: The simulated joints carry their reflected rotor inertia.
+
+    Raises:
+        RobotDescriptionError: A joint, or a mode of joints, diverges at the step; the
+            message names the joints, the numbers and where each gain came from.
+    """
+    entries = {g.joint_name: (g.kp_Nm_rad, g.kv_Nms_rad, g.source) for g in table.gains}
+    entries.update(chosen or {})
+    for name, (kp, kv, source) in entries.items():
+        try:
+            check_pd_stability(name, table[name].inertia_kgm2, kp, kv, table.dt_s)
+        except RobotDescriptionError as error:
+            raise RobotDescriptionError(
+                f"{error}; the gain is from {gain_source_text(source)}"
+            ) from None
+    q = nominal_stance_configuration(robot, roles)
+    mass_matrix = joint_space_inertia_kgm2(robot, q, with_rotors=with_rotors)
+    names = robot.joint_names
+    check_coupled_stability(
+        names,
+        mass_matrix,
+        np.array([entries[n][0] for n in names]),
+        np.array([entries[n][1] for n in names]),
+        table.dt_s,
+        [gain_source_text(entries[n][2]) for n in names],
     )
 
 

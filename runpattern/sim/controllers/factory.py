@@ -35,11 +35,9 @@ from runpattern.pattern.running import RunningSolution
 from runpattern.pattern.trajectory import GaitKind, Pattern
 from runpattern.robot.gains import (
     GainTable,
-    check_coupled_stability,
+    check_gain_stability,
     derive_balance_gains,
     derive_gains,
-    joint_space_inertia_kgm2,
-    nominal_stance_configuration,
 )
 from runpattern.robot.model import RobotModel
 from runpattern.robot.roles import RoleTable
@@ -51,7 +49,7 @@ from ..backend import SoleRectangle
 from ..joint_roles import role_of_each_joint
 from ..settings import ControllerKind, ControllerSettings
 from .base import Controller
-from .gains import PDGain, check_gains, gains_of_table, resolve_gains
+from .gains import PDGain, gains_of_table, resolve_gains
 from .paper import PaperPDController
 from .running import StabilisedController, StabilisedGains, StabilisedOptions
 from .walking import LegJoints, StanceBody, WalkStabiliser
@@ -135,28 +133,20 @@ def controller_gains(settings: ControllerSettings, inputs: ControllerInputs) -> 
     roles = role_of_each_joint(inputs.roles, inputs.joint_names)
     robot_gains = gains_of_table(table)
     gains = resolve_gains(roles, robot_gains, settings.gains)
-    check_gains(gains, table)
-    _check_coupled(gains, inputs, table)
-    return gains
-
-
-def _check_coupled(gains: dict[str, PDGain], inputs: ControllerInputs, table: GainTable) -> None:
-    """Refuse gains whose joints diverge together at the step (light links between them)."""
-    robot = inputs.robot
-    q = nominal_stance_configuration(robot, inputs.roles)
-    mass_matrix = joint_space_inertia_kgm2(robot, q, with_rotors=inputs.with_rotors)
-    own = gains_of_table(table)
-    chosen = [gains.get(name, own[name]) for name in robot.joint_names]
+    user = overridden_joints(roles, settings.gains or {})
+    chosen = {
+        name: (gain.kp_Nm_rad, gain.kv_Nms_rad, "sim.gains")
+        for name, gain in gains.items()
+        if name in user
+    }
     try:
-        check_coupled_stability(
-            robot.joint_names,
-            mass_matrix,
-            np.array([g.kp_Nm_rad for g in chosen]),
-            np.array([g.kv_Nms_rad for g in chosen]),
-            inputs.dt_s,
+        # The same check robot check reports: each joint alone and all together.
+        check_gain_stability(
+            inputs.robot, inputs.roles, table, chosen, with_rotors=inputs.with_rotors
         )
     except RobotDescriptionError as error:
         raise SimulationError(str(error)) from None
+    return gains
 
 
 def stabilised_gains(inputs: ControllerInputs) -> StabilisedGains:
