@@ -198,7 +198,12 @@ def stance_at(
         hip = robot.joint_axis(q_zero, geometry.hip_pitch_joint).origin_in_world
         ankle = robot.joint_axis(q_zero, geometry.ankle_pitch_joint).origin_in_world
         sole = robot.frame_pose(q_zero, leg.sole.name)
-        drop = float(np.sqrt(max(leg_length_m**2 - ankle_ahead_m**2, 0.0)))
+        # l0 itself when the ankle is under the hip (sqrt(l²) may differ from l by an ulp).
+        drop = (
+            float(np.sqrt(max(leg_length_m**2 - ankle_ahead_m**2, 0.0)))
+            if ankle_ahead_m
+            else leg_length_m
+        )
         shift = np.array([hip[0] - ankle[0] + ankle_ahead_m, 0.0, hip[2] - drop - ankle[2]])
         solver = make_leg_ik(robot, leg.side)
         chain = solver.chain
