@@ -83,7 +83,7 @@ def _hand_window(margin_rad: float, start_above_m: float) -> tuple[float, float]
     d = EXCURSION.foot_ahead_m
     takeoff = brentq(lambda L: math.acos(L / LEG_M) + math.asin(d / L) - bound, 0.2, LEG_M)
     low_takeoff = math.sqrt(takeoff**2 - d**2) - EXCURSION.touchdown_above_m
-    # The knee keeps the margin from 0: l ≤ 0.6·cos(margin / 2), at the start's top and at touchdown.
+    # The knee keeps the margin from 0: l ≤ 0.6·cos(margin / 2), at the start and at touchdown.
     longest = LEG_M * math.cos(margin_rad / 2.0)
     high = min(
         longest - start_above_m,
