@@ -21,6 +21,10 @@ def test_robot_check(robot: str):
     result = runner.invoke(app, ["robot", "check", str(ROOT / "robots" / robot / "robot.yaml")])
     assert result.exit_code == 0, result.output
     assert "knee" in result.output and "PD gains" in result.output
+    # Every shipped robot's own gains pass simulate's checks, and the window is stated.
+    assert "checked stable" in result.output and "NOT stable" not in result.output
+    assert "l0 window for running: " in result.output and "assumed: " in result.output
+    assert "ankle pitch [rad]" in result.output and "kg as simulated" in result.output
 
 
 def test_robot_check_bad_input_exits_2_with_one_line(tmp_path: Path):

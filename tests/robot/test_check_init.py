@@ -41,6 +41,10 @@ def test_check_hrp1():
     assert report.configured_stance.leg_length_m == pytest.approx(0.521, abs=1e-9)
     text = render_robot_report(report)
     assert "hip_pitch" in text and "closed form" in text and "0.2400 x 0.1400 m" in text
+    # Its specs' l0 = 0.521 m runs: it must lie in the window robot check gives.
+    assert report.window is not None and report.window.lowest_m is not None
+    assert report.window.lowest_m < 0.521 < report.window.highest_m
+    assert report.stability == "" and "checked stable" in text
 
 
 def test_out_of_reach_leg_length_is_refused():
