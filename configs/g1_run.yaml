@@ -21,3 +21,9 @@ pattern:
   sample_rate: 1000      # [Hz]
 sim:
   controller: stabilised
+  foot_contact:
+    # Torsional friction of the flat sole [m]: a sole pressed evenly twists against
+    # mu * F_z * mean |r|, the mean distance of its 0.176 x 0.066 m rectangle from the
+    # centre (0.049 m, mu = 1). pybullet's default 0 lets the stance foot spin freely;
+    # with it the start's heading peak (10.4 deg at t = 0.74 s) is gone (docs/robots.md).
+    spinning_friction: 0.049

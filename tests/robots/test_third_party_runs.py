@@ -54,3 +54,17 @@ def test_jvrc1s_offset_frame_soles_and_roles_from_its_axes_reach_the_summary() -
     assert roles["L_HIP_P"] == {"role": "hip_pitch", "side": "left"}
     assert roles["R_ANKLE_R"] == {"role": "ankle_roll", "side": "right"}
     assert "base_link" in summary["massless_links"]  # its root link has no <inertial>
+
+
+def test_g1_runs_its_first_steps_with_the_rotors_of_its_actuator_table() -> None:
+    # G1 names actuators.yaml (the URDF carries no rotor inertia; without it it fell).
+    summary = _short_run("g1")
+    assert summary["fell"] is False
+    assert summary["steps"] >= 2  # touchdowns after the start
+    extra = NEARLY_MASSLESS_KG * len(summary["massless_links"])
+    assert summary["robot_mass_kg"] == pytest.approx(
+        summary["robot_mass_pinocchio_kg"] + extra, abs=1e-9
+    )
+    assert summary["rotor_inertia"] is True
+    assert summary["rotor_inertia_modelled"] is True
+    assert str(summary["actuators"]).endswith("robots/g1/actuators.yaml")

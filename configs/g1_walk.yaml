@@ -1,0 +1,31 @@
+# Walking of a third-party humanoid: Unitree G1 (robots/g1/robot.yaml) at 0.45 m/s,
+# ZMP preview control on the cart-table model, as configs/talos_walk.yaml, with the
+# robot's own gains (derived from its joint inertias and actuators.yaml's rotors) and
+# its own sole. The step period is the 0.6 s of the other walks scaled to G1's leg as
+# its run's timing (docs/robots.md): 0.6 x sqrt(0.637/0.72) = 0.564 s, a 0.254 m step.
+# com_height: its nominal stance's CoM height at l0 = 0.56 m (robots/g1/robot.yaml).
+gravity: 9.81              # [m/s^2]
+robot: ../robots/g1/robot.yaml  # relative to this file
+gait:
+  kind: walk
+  speed: 0.45              # [m/s]
+  step_period: 0.564       # one step, double + single support [s]
+  double_support_ratio: 0.2
+  step_width: 0.237        # the feet's spacing (stance.foot_spacing_m) [m]
+  swing_height: 0.05       # [m]
+  steps: 24                # first and last are half steps
+  com_height: 0.6424       # whole-body CoM height [m]
+  arm_swing_gain: -0.6     # k_arm (eq. 24)
+preview:
+  window: 1.6              # [s]
+  weight_zmp_error: 1.0    # Qe
+  weight_jerk: 1.0e-6      # R
+pattern:
+  start_time: 2.0          # standing before and after [s]
+  sample_rate: 1000        # [Hz]
+sim:
+  controller: stabilised
+  # No walk_ankle_kv and no walk_attitude_kp: both derived by the stabiliser from
+  # the body over a loaded ankle (docs/robots.md, Walking). The attitude damping acts
+  # between the light pelvis and the thigh, bounded like the hips' own kv (as JVRC-1).
+  walk_attitude_kv: 50.0   # [N·m·s/rad]
