@@ -4,6 +4,7 @@
 # its own sole. The step period is the 0.6 s of the other walks scaled to G1's leg as
 # its run's timing (docs/robots.md): 0.6 x sqrt(0.637/0.72) = 0.564 s, a 0.254 m step.
 # com_height: its nominal stance's CoM height at l0 = 0.56 m (robots/g1/robot.yaml).
+# It falls at 3.47 s, after 5 steps (docs/robots.md, Walking).
 gravity: 9.81              # [m/s^2]
 robot: ../robots/g1/robot.yaml  # relative to this file
 gait:
@@ -15,7 +16,7 @@ gait:
   swing_height: 0.05       # [m]
   steps: 24                # first and last are half steps
   com_height: 0.6424       # whole-body CoM height [m]
-  arm_swing_gain: -0.6     # k_arm (eq. 24)
+  arm_swing_gain: -0.4     # k_arm (eq. 24): at -0.6 / -0.5 the left wrist is 0.1 mm out of reach (t = 2.618 / 2.674 s)
 preview:
   window: 1.6              # [s]
   weight_zmp_error: 1.0    # Qe
