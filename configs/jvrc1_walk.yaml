@@ -36,3 +36,9 @@ sim:
   # + 369 − 558 = 8873 N·m/rad (roll and pitch). Its damping acts between the light
   # pelvis and the thigh, bounded like the hips' own kv (200 falls at 0.5 s).
   walk_attitude_kv: 50.0    # [N·m·s/rad]
+  # Torsional friction of the sole from its size, as the faithful recipe does for
+  # HRP1 (0.074 m for 0.24 x 0.14 m): the mean distance of JVRC-1's 0.199 x 0.084 m
+  # sole from its centre, 0.057 m (pybullet's box contact gives almost none, and the
+  # stance foot pivoted: peak heading 30.2 -> 18.9 deg with the heave damping).
+  foot_contact:
+    spinning_friction: 0.057  # [m]

@@ -42,3 +42,7 @@ sim:
   # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
   walk_attitude_kp: 2000.0  # [N·m/rad]
   walk_attitude_kv: 100.0    # [N·m·s/rad]
+  # No heave damping on the loaded knees (the derived one, damping ratio 0.2, is
+  # 1202 N·m per m/s): TALOS's hopping walk stays up without it but falls with it
+  # (zeta 0.05 / 0.1 / 0.2 / 0.5: 11.2 / 12.6 / 16.9 / 9.2 s; docs/robots.md).
+  walk_heave_damping_ratio: 0.0

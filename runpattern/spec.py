@@ -157,6 +157,8 @@ MIN_SIM_DT_S = 1e-5
 MAX_FRICTION = 10.0
 #: Largest torsional friction length of a foot in [m] (a sole's mean radius is ~0.07 m).
 MAX_SPINNING_FRICTION_M = 1.0
+#: Largest damping ratio (dimensionless) of a stabiliser term.
+MAX_DAMPING_RATIO = 10.0
 #: Largest number of pybullet constraint-solver iterations per step.
 MAX_SOLVER_ITERATIONS = 1000
 #: Largest log rate in [Hz] (a row per step at the finest step is 1e5; nobody needs it).
@@ -367,6 +369,13 @@ class SimSpec(_StrictModel):
         description="stabilised walk: extra stance-ankle damping at full load [N·m·s/rad]; "
         "unset: derived from the body's inertia about the loaded ankle",
     )
+    walk_heave_damping_ratio: float = Field(
+        _WALK.stance_heave_damping_ratio,
+        ge=0.0,
+        le=MAX_DAMPING_RATIO,
+        description="stabilised walk: damping ratio of the body's bounce on the loaded "
+        "knees (0: off)",
+    )
 
     def to_settings(self) -> SimulationSettings:
         """The sim layer's parameters for this section: the one mapping of its keys.
@@ -393,6 +402,7 @@ class SimSpec(_StrictModel):
             attitude_kp_Nm_rad=self.walk_attitude_kp,
             attitude_kv_Nms_rad=self.walk_attitude_kv,
             stance_ankle_kv_Nms_rad=self.walk_ankle_kv,
+            stance_heave_damping_ratio=self.walk_heave_damping_ratio,
         )
         run = RunSettings(
             dt_s=self.dt,

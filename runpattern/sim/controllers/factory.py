@@ -61,6 +61,7 @@ __all__ = [
     "ankle_sole_rectangle",
     "build_controller",
     "controller_gains",
+    "knee_lever_m_rad",
     "overridden_joints",
     "robot_gain_table",
     "stabilised_gains",
@@ -276,7 +277,9 @@ def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> 
 def walk_stance_body(
     inputs: ControllerInputs, leg: LegJoints, gains: Mapping[str, PDGain]
 ) -> StanceBody:
-    """What a loaded ankle carries: the robot's mass, its CoM over the ankle, the ankle gains.
+    """What a loaded leg carries: the mass, its CoM over the ankle, ankle and knee gains.
+
+    The knee's lever on the leg length is :func:`knee_lever_m_rad`.
 
     The CoM height above the ankle is the whole-body CoM height the IK tracks (the
     pattern's mean mass height plus ``pendulum.height_offset_m``) less the ankle
@@ -296,7 +299,33 @@ def walk_stance_body(
         gravity_m_s2=inputs.gravity_m_s2,
         com_height_above_ankle_m=com_height_m - float(ankle[2] - sole[2]),
         ankle_kp_Nm_rad=(gains[leg.ankle_pitch].kp_Nm_rad, gains[leg.ankle_roll].kp_Nm_rad),
+        knee_lever_m_rad=knee_lever_m_rad(inputs.robot, inputs.roles, leg),
+        knee_kp_Nm_rad=gains[leg.knee].kp_Nm_rad if leg.knee is not None else 0.0,
     )
+
+
+KNEE_LEVER_STEP_RAD = 1e-4
+"""Knee angle step in [rad] of the central difference ∂l/∂θ_knee."""
+
+
+def knee_lever_m_rad(robot: RobotModel, roles: RoleTable, leg: LegJoints) -> float:
+    """The knee's lever r = ∂l/∂θ_knee in [m/rad] on the leg length l at the nominal stance.
+
+    l is the distance from the hip pitch joint to the ankle pitch joint, r its central
+    difference over ±``KNEE_LEVER_STEP_RAD`` of the knee.
+    """
+    if leg.knee is None:
+        return 0.0
+    q = nominal_stance_configuration(robot, roles)
+    column = 7 + robot.joint_index(leg.knee)
+    lengths = []
+    for step in (-KNEE_LEVER_STEP_RAD, KNEE_LEVER_STEP_RAD):
+        moved = q.copy()
+        moved[column] += step
+        hip = robot.joint_axis(moved, leg.hip_pitch).origin_in_world
+        ankle = robot.joint_axis(moved, leg.ankle_pitch).origin_in_world
+        lengths.append(float(np.linalg.norm(hip - ankle)))
+    return (lengths[1] - lengths[0]) / (2.0 * KNEE_LEVER_STEP_RAD)
 
 
 def _stabilised_legs(inputs: ControllerInputs) -> list[LegJoints]:
@@ -308,6 +337,7 @@ def _stabilised_legs(inputs: ControllerInputs) -> list[LegJoints]:
             roles.joint_of(leg.side, "hip_pitch"),
             roles.joint_of(leg.side, "ankle_pitch"),
             roles.joint_of(leg.side, "ankle_roll"),
+            roles.joint_of(leg.side, "knee"),
         )
         for leg in inputs.robot.description.legs
     ]

@@ -2,6 +2,7 @@
 
 from .stabiliser import (
     DEFAULT_STANCE_ANKLE_DAMPING_RATIO,
+    DEFAULT_STANCE_HEAVE_DAMPING_RATIO,
     DEFAULT_STANCE_ROCKING_RAD_S,
     LegJoints,
     StanceBody,
@@ -9,11 +10,13 @@ from .stabiliser import (
     WalkStabiliserSettings,
     attitude_stiffness_for_rocking_Nm_rad,
     cop_bounded_ankle_torques,
+    leg_heave_damping_Ns_m,
     loaded_ankle_damping_Nms_rad,
 )
 
 __all__ = [
     "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
+    "DEFAULT_STANCE_HEAVE_DAMPING_RATIO",
     "DEFAULT_STANCE_ROCKING_RAD_S",
     "LegJoints",
     "StanceBody",
@@ -21,5 +24,6 @@ __all__ = [
     "WalkStabiliserSettings",
     "attitude_stiffness_for_rocking_Nm_rad",
     "cop_bounded_ankle_torques",
+    "leg_heave_damping_Ns_m",
     "loaded_ankle_damping_Nms_rad",
 ]

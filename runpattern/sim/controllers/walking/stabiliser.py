@@ -2,7 +2,7 @@
 
 Selected by ``ControllerKind.STABILISED`` on a walk; ``PAPER_PD``
 leaves the walk to eq. 23 alone. The inner controller tracks the IK
-references, τ = k_p (θ_d − θ) + k_v (θ̇_d − θ̇), and three documented terms
+references, τ = k_p (θ_d − θ) + k_v (θ̇_d − θ̇), and four documented terms
 are added on every foot that carries at least ``min_load_N``:
 
 1. **CoP bound on the stance ankles.** A flat foot can only transmit an ankle
@@ -43,6 +43,14 @@ are added on every foot that carries at least ``min_load_N``:
    stance): the inverted pendulum on the ankle spring, m h² θ̈ = −(k_p − m g h) θ,
    gets the damping ratio ζ = ``stance_ankle_damping_ratio`` from
    k_a = 2 ζ √((k_p − m g h) m h²) (:func:`loaded_ankle_damping_Nms_rad`).
+4. **Heave damping on the stance knees.** The body bounces on its loaded knees'
+   springs, k_p / r² along the leg (r = ∂l/∂θ_knee of the hip-to-ankle length l);
+   a loaded knee adds τ = r s c (v_z,ref − v_z), v_z the base's measured vertical
+   velocity, s = min(F_z / (m g), 1) and c = 2 ζ √(k_p m / r²)
+   (:func:`leg_heave_damping_Ns_m`): the leg pushes the body with τ / r. It acts
+   on the body's rate, not the knee joint's, so the light shank's inertia does not
+   bound it (c Δt / m is 0.01-0.13 on HRP1, TALOS and JVRC-1); damping the knee's
+   own rate by as much chattered. On JVRC-1's walk it stops the hopping.
 
 What each term was worth on configs/hrp1_walk.yaml (24 steps each; smallest depth of
 the measured ZMP inside the support polygon over single support, paper_pd's gains):
@@ -69,6 +77,7 @@ from ..base import Controller, JointReferences
 
 __all__ = [
     "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
+    "DEFAULT_STANCE_HEAVE_DAMPING_RATIO",
     "DEFAULT_STANCE_ROCKING_RAD_S",
     "LegJoints",
     "StanceBody",
@@ -76,12 +85,18 @@ __all__ = [
     "WalkStabiliserSettings",
     "attitude_stiffness_for_rocking_Nm_rad",
     "cop_bounded_ankle_torques",
+    "leg_heave_damping_Ns_m",
     "loaded_ankle_damping_Nms_rad",
 ]
 
 DEFAULT_STANCE_ANKLE_DAMPING_RATIO = 0.2
 """Damping ratio ζ of the body rocking on a loaded ankle (dimensionless): HRP1's spec value
 1000 N·m·s/rad gives 0.21 on its ankle pitch (kp 1e5 N·m/rad, 117 kg, h = 0.70 m)."""
+
+DEFAULT_STANCE_HEAVE_DAMPING_RATIO = 0.2
+"""Damping ratio ζ of the body bouncing on its loaded legs' knee springs (dimensionless):
+JVRC-1's walk (spinning friction 0.057 m) stays up for 0.1-0.5 with airborne 4.0 %
+(0.1) to 0.3 % (0.5), and falls at 0.7 and 1.0; 0.2, the ankle's ratio, sits inside."""
 
 DEFAULT_STANCE_ROCKING_RAD_S = 20.0
 """Rocking frequency ω in [rad/s] the derived trunk attitude stiffness gives the body over
@@ -110,6 +125,8 @@ class WalkStabiliserSettings:
         stance_ankle_damping_ratio: ζ of the derived stance-ankle damping (dimensionless).
         min_load_N: Foot load in [N] from which a foot counts as stance.
         stance_rocking_rad_s: ω in [rad/s] of the derived attitude stiffness.
+        stance_heave_damping_ratio: ζ of the heave damping on the loaded knees
+            (dimensionless; :func:`leg_heave_damping_Ns_m`); 0 turns it off.
     """
 
     cop_margin_m: float = 0.02
@@ -119,6 +136,7 @@ class WalkStabiliserSettings:
     stance_ankle_damping_ratio: float = DEFAULT_STANCE_ANKLE_DAMPING_RATIO
     min_load_N: float = 50.0
     stance_rocking_rad_s: float = DEFAULT_STANCE_ROCKING_RAD_S
+    stance_heave_damping_ratio: float = DEFAULT_STANCE_HEAVE_DAMPING_RATIO
 
 
 @dataclass(frozen=True)
@@ -131,12 +149,17 @@ class StanceBody:
         com_height_above_ankle_m: CoM height h above the ankle joint in [m] at the
             nominal stance.
         ankle_kp_Nm_rad: The joint PD's (ankle pitch, ankle roll) stiffness in [N·m/rad].
+        knee_lever_m_rad: r = ∂l/∂θ_knee in [m/rad] of the leg length l (hip to ankle)
+            at the nominal stance; 0: no heave damping.
+        knee_kp_Nm_rad: The joint PD's knee stiffness in [N·m/rad].
     """
 
     mass_kg: float
     gravity_m_s2: float
     com_height_above_ankle_m: float
     ankle_kp_Nm_rad: tuple[float, float]
+    knee_lever_m_rad: float = 0.0
+    knee_kp_Nm_rad: float = 0.0
 
     @property
     def weight_N(self) -> float:
@@ -162,6 +185,25 @@ def loaded_ankle_damping_Nms_rad(
     """
     stiffness_Nm_rad = max(kp_Nm_rad - mass_kg * gravity_m_s2 * height_m, 0.0)
     return float(2.0 * damping_ratio * np.sqrt(stiffness_Nm_rad * mass_kg * height_m**2))
+
+
+def leg_heave_damping_Ns_m(
+    knee_kp_Nm_rad: float, lever_m_rad: float, mass_kg: float, damping_ratio: float
+) -> float:
+    """Vertical damping in [N·s/m] that gives the body bouncing on a loaded leg the ratio ζ.
+
+    The knee spring k_p seen along the leg (length l, r = ∂l/∂θ_knee) is k = k_p / r²;
+    the body m on it, m z̈ = −k z − c ż, gets ζ from c = 2 ζ √(k m). 0 when r = 0.
+
+    Args:
+        knee_kp_Nm_rad: The knee's stiffness in [N·m/rad].
+        lever_m_rad: r in [m/rad].
+        mass_kg: The body's mass m in [kg].
+        damping_ratio: ζ (dimensionless).
+    """
+    if lever_m_rad == 0.0:
+        return 0.0
+    return float(2.0 * damping_ratio * np.sqrt(knee_kp_Nm_rad / lever_m_rad**2 * mass_kg))
 
 
 def attitude_stiffness_for_rocking_Nm_rad(
@@ -205,6 +247,7 @@ class LegJoints:
     hip_pitch: str
     ankle_pitch: str
     ankle_roll: str
+    knee: str | None = None
 
 
 def cop_bounded_ankle_torques(
@@ -255,7 +298,7 @@ def cop_bounded_ankle_torques(
 
 
 class WalkStabiliser(Controller):
-    """The inner joint PD plus, on stance legs, ankle damping, a CoP bound and trunk feedback.
+    """The inner joint PD plus, on stance legs, ankle and knee damping, a CoP bound, trunk feedback.
 
     Args:
         inner: The reference-tracking controller (the paper's PD, eq. 23).
@@ -287,8 +330,14 @@ class WalkStabiliser(Controller):
         _check(self.legs, sole, body, self.settings)
         self.stance_ankle_kv_Nms_rad = self._stance_ankle_kv(self.settings, body)
         self.attitude_kp_Nm_rad = self._attitude_kp(self.settings, body)
+        self.stance_heave_kv_Ns_m = leg_heave_damping_Ns_m(
+            body.knee_kp_Nm_rad, body.knee_lever_m_rad, body.mass_kg,
+            self.settings.stance_heave_damping_ratio,
+        )  # fmt: skip
         self._indices: list[tuple[int, int, int, int]] = []
+        self._knees: list[int | None] = []
         self._dq_ref = np.zeros((0, 0))
+        self._vz_ref_m_s = np.zeros(0)
         self._dt_s = 0.0
 
     @staticmethod
@@ -328,19 +377,23 @@ class WalkStabiliser(Controller):
     def reset(self, references: JointReferences, dt_s: float) -> None:
         """Reset the inner controller and look up the leg joints' columns."""
         self.inner.reset(references, dt_s)
+        self._vz_ref_m_s = references.base_velocity_ref_in_world[:, 2]
         self._dq_ref = references.dq_ref_rad_s
         self._dt_s = dt_s
         names = list(references.joint_names)
         self._indices = []
+        self._knees = []
         for leg in self.legs:
-            joints = (leg.hip_roll, leg.hip_pitch, leg.ankle_pitch, leg.ankle_roll)
+            joints: tuple[str, ...] = (leg.hip_roll, leg.hip_pitch, leg.ankle_pitch, leg.ankle_roll)
+            joints += (leg.knee,) if leg.knee is not None else ()
             missing = [name for name in joints if name not in names]
             if missing:
                 raise SimulationError(
                     f"stabiliser joints {missing} are not among the references' joints {names}"
                 )
-            hip_roll, hip_pitch, ankle_pitch, ankle_roll = (names.index(n) for n in joints)
+            hip_roll, hip_pitch, ankle_pitch, ankle_roll = (names.index(n) for n in joints[:4])
             self._indices.append((hip_roll, hip_pitch, ankle_pitch, ankle_roll))
+            self._knees.append(names.index(leg.knee) if leg.knee is not None else None)
 
     def torques(
         self,
@@ -355,12 +408,17 @@ class WalkStabiliser(Controller):
         readings = (contacts.left, contacts.right)
         loads = (_load_N(contacts.left), _load_N(contacts.right))
         attitude = self._attitude_torques_Nm(base_state)
-        k = min(round(t / self._dt_s), self._dq_ref.shape[0] - 1)
-        rate_error = self._dq_ref[k] - dq
         # World → foot axes, the feet taken to point as the trunk does.
         cos_yaw, sin_yaw = np.cos(base_state.rpy_rad[2]), np.sin(base_state.rpy_rad[2])
-        for joints, load_N, reading in zip(self._indices, loads, readings, strict=True):
+        k = min(round(t / self._dt_s), self._dq_ref.shape[0] - 1)
+        rate_error = self._dq_ref[k] - dq
+        # The body's heave error [m/s]: planned less measured vertical velocity of the base.
+        heave_error_m_s = float(self._vz_ref_m_s[k] - base_state.linear_velocity_in_world[2])
+        legs = zip(self._indices, self._knees, loads, readings, strict=True)
+        for joints, knee, load_N, reading in legs:
             if load_N >= self.settings.min_load_N:
+                if knee is not None:
+                    tau[knee] += self._heave_torque_Nm(load_N, heave_error_m_s)
                 share = load_N / sum(loads)
                 fx, fy = reading.horizontal_force_in_world_N
                 force_in_foot_N = (cos_yaw * fx + sin_yaw * fy, -sin_yaw * fx + cos_yaw * fy)
@@ -369,6 +427,16 @@ class WalkStabiliser(Controller):
                     reading.ankle_height_m,
                 )  # fmt: skip
         return tau
+
+    def _heave_torque_Nm(self, load_N: float, heave_error_m_s: float) -> float:
+        """Knee torque in [N·m] of a loaded leg's share of the heave damping.
+
+        The leg pushes the body with F = τ / r (virtual work, l̇ = r θ̇), so the
+        force min(F_z / (m g), 1) · c · (v_z,ref − v_z) asks τ = r · F.
+        """
+        carried = min(load_N / self.body.weight_N, 1.0)
+        force_N = carried * self.stance_heave_kv_Ns_m * heave_error_m_s
+        return float(self.body.knee_lever_m_rad * force_N)
 
     def _attitude_torques_Nm(self, base_state: BaseState) -> FloatArray:
         """(roll, pitch) hip torques in [N·m] of the trunk attitude feedback, before sharing."""
@@ -441,6 +509,12 @@ def _check(
             s.attitude_kp_Nm_rad is None or s.attitude_kp_Nm_rad >= 0.0,
         ),
         "stance_rocking_rad_s": (s.stance_rocking_rad_s, s.stance_rocking_rad_s >= 0.0),
+        "stance_heave_damping_ratio": (
+            s.stance_heave_damping_ratio,
+            s.stance_heave_damping_ratio >= 0.0,
+        ),
+        "body.knee_kp_Nm_rad": (body.knee_kp_Nm_rad, body.knee_kp_Nm_rad >= 0.0),
+        "body.knee_lever_m_rad": (body.knee_lever_m_rad, bool(np.isfinite(body.knee_lever_m_rad))),
         "attitude_kv_Nms_rad": (s.attitude_kv_Nms_rad, s.attitude_kv_Nms_rad >= 0.0),
         "stance_ankle_kv_Nms_rad": (ankle_kv, ankle_kv is None or ankle_kv >= 0.0),
         "min_load_N": (s.min_load_N, s.min_load_N > 0.0),
