@@ -329,7 +329,7 @@ def knee_lever_m_rad(robot: RobotModel, roles: RoleTable, leg: LegJoints) -> flo
 
 
 def _stabilised_legs(inputs: ControllerInputs) -> list[LegJoints]:
-    """The (left, right) legs' hip roll, hip pitch, ankle pitch and ankle roll joints."""
+    """The (left, right) legs' hip roll, hip pitch, ankle pitch, ankle roll and knee joints."""
     roles = inputs.roles
     return [
         LegJoints(

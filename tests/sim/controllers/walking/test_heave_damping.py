@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from runpattern.errors import SimulationError
 from runpattern.robot.model import RobotModel
@@ -14,12 +15,14 @@ from runpattern.sim.backend import BaseState, ContactReading, FootContacts, Sole
 from runpattern.sim.controllers.base import Controller, JointReferences
 from runpattern.sim.controllers.factory import knee_lever_m_rad
 from runpattern.sim.controllers.walking import (
+    DEFAULT_STANCE_HEAVE_DAMPING_RATIO,
     LegJoints,
     StanceBody,
     WalkStabiliser,
     WalkStabiliserSettings,
     leg_heave_damping_Ns_m,
 )
+from runpattern.spec import SimSpec
 
 ROOT = Path(__file__).resolve().parents[4]
 SOLE = SoleRectangle(0.0, 0.0, 0.12, 0.07)
@@ -122,3 +125,12 @@ def test_knee_lever_of_hrp1_is_the_two_link_law_of_cosines():
     )
     without_knee = LegJoints("l_hip_roll", "l_hip_pitch", "l_ankle_pitch", "l_ankle_roll")
     assert knee_lever_m_rad(robot, roles, without_knee) == 0.0
+
+
+def test_the_spec_key_sets_the_ratio_and_refuses_a_negative_one():
+    sim = SimSpec(walk_heave_damping_ratio=0.0).to_settings()
+    assert sim.controller.walk.stance_heave_damping_ratio == 0.0
+    default = SimSpec().to_settings().controller.walk.stance_heave_damping_ratio
+    assert default == DEFAULT_STANCE_HEAVE_DAMPING_RATIO
+    with pytest.raises(ValidationError, match="walk_heave_damping_ratio"):
+        SimSpec(walk_heave_damping_ratio=-0.1)
