@@ -38,6 +38,7 @@ from runpattern.robot.gains import (
     check_gain_stability,
     derive_balance_gains,
     derive_gains,
+    nominal_stance_configuration,
 )
 from runpattern.robot.model import RobotModel
 from runpattern.robot.roles import RoleTable
