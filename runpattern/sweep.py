@@ -83,6 +83,7 @@ __all__ = [
     "expand_grid",
     "finished_case_ids",
     "import_dask_distributed",
+    "inputs_fingerprint",
     "parse_value",
     "parse_vary",
     "plan_sweep",
@@ -279,10 +280,40 @@ class CaseResult:
     files: dict[str, bytes]
 
 
-def _document_digest(document: Mapping[str, Any], simulate: bool) -> str:
-    """A digest of a case's complete spec document and whether it is simulated."""
-    text = json.dumps({"spec": document, "simulate": simulate}, sort_keys=True, default=str)
+def _document_digest(document: Mapping[str, Any], simulate: bool, inputs: str = "") -> str:
+    """A digest of a case's complete spec document, whether it is simulated, and its inputs.
+
+    ``inputs`` is :func:`inputs_fingerprint`: a case finished with other code or
+    another robot description is not the same case.
+    """
+    text = json.dumps(
+        {"spec": document, "simulate": simulate, "inputs": inputs}, sort_keys=True, default=str
+    )
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def inputs_fingerprint(document: Mapping[str, Any], spec_path: Path) -> str:
+    """A digest of what a case's result depends on beyond its spec document.
+
+    The package's own source files (a rerun after an upgrade or a code change
+    must not reuse old cases) and every file in the folder of the robot
+    description the spec names (``robot.yaml``, its URDF and actuator table
+    when they sit beside it, as the shipped robots' do). Contents only, in
+    sorted relative-path order, so the digest is the same on every machine.
+    """
+    digest = hashlib.sha256()
+    package = Path(__file__).resolve().parent
+    for path in sorted(package.rglob("*.py")):
+        digest.update(path.relative_to(package).as_posix().encode())
+        digest.update(path.read_bytes())
+    robot = document.get("robot")
+    if isinstance(robot, str):
+        folder = (spec_path.parent / robot).resolve().parent
+        if folder.is_dir():
+            for path in sorted(item for item in folder.iterdir() if item.is_file()):
+                digest.update(path.name.encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()
 
 
 def _plain(document: Mapping[str, object]) -> object:
@@ -295,10 +326,12 @@ def run_case(
     case: SweepCase,
     spec_path: Path,
     simulate: bool,
+    inputs: str = "",
 ) -> CaseResult:
     """Solve (and optionally simulate) one case; a failure becomes its record, not an exception.
 
-    Runs in a worker: it imports what it needs and returns plain data.
+    Runs in a worker: it imports what it needs and returns plain data. ``inputs``
+    is the plan's :func:`inputs_fingerprint`, recorded in the case's digest.
     """
     case_document = case.apply(document)
     record: dict[str, object] = {
@@ -306,7 +339,7 @@ def run_case(
         "case_id": case.case_id(),
         "overrides": {key: value for key, value in case.overrides},
         "simulate": simulate,
-        "digest": _document_digest(case_document, simulate),
+        "digest": _document_digest(case_document, simulate, inputs),
         **dict.fromkeys(CASE_COLUMNS),
         "error": "",
         "solution": {},
@@ -491,12 +524,14 @@ class SweepPlan:
         cases: The grid's cases, in order.
         spec_path: Where the base spec was read from (robot paths are relative to it).
         keys: The varied keys, in the order given (the first is the figures' x axis).
+        inputs: :func:`inputs_fingerprint` of the code and robot files the cases use.
     """
 
     document: Mapping[str, Any]
     cases: tuple[SweepCase, ...]
     spec_path: Path
     keys: tuple[str, ...] = ()
+    inputs: str = ""
 
 
 def plan_sweep(spec_path: Path, varies: Sequence[str], overrides: Sequence[str] = ()) -> SweepPlan:
@@ -524,7 +559,13 @@ def plan_sweep(spec_path: Path, varies: Sequence[str], overrides: Sequence[str] 
         )
     cases = expand_grid(grid)
     check_cases(document, cases)
-    return SweepPlan(copy.deepcopy(document), tuple(cases), spec_path, tuple(keys))
+    return SweepPlan(
+        copy.deepcopy(document),
+        tuple(cases),
+        spec_path,
+        tuple(keys),
+        inputs_fingerprint(document, spec_path),
+    )
 
 
 def _read_record(folder: Path) -> dict[str, Any] | None:
@@ -540,8 +581,9 @@ def finished_case_ids(plan: SweepPlan, simulate: bool, cases_dir: Path) -> set[s
     """Ids of the plan's cases already finished in ``cases_dir`` with this very spec.
 
     A case counts as finished when its folder's ``case.json`` holds the digest
-    of the case's complete spec document and ``simulate`` (a changed base spec,
-    or ``--simulate`` added, runs it again) and every file it lists is there.
+    of the case's complete spec document, ``simulate`` and the plan's inputs (a
+    changed base spec, ``--simulate`` added, changed code or robot files run it
+    again) and every file it lists is there.
     Case folders are written whole (a temporary folder renamed into place), so
     an interrupted case leaves no folder at all.
     """
@@ -551,7 +593,8 @@ def finished_case_ids(plan: SweepPlan, simulate: bool, cases_dir: Path) -> set[s
         record = _read_record(folder)
         if record is None:
             continue
-        if record.get("digest") == _document_digest(case.apply(plan.document), simulate):
+        digest = _document_digest(case.apply(plan.document), simulate, plan.inputs)
+        if record.get("digest") == digest:
             done.add(case.case_id())
     return done
 
@@ -596,9 +639,10 @@ def run_sweep(
         return 0
     frozen = copy.deepcopy(dict(plan.document))
     spec_path = plan.spec_path
+    inputs = plan.inputs
 
     def one(case: SweepCase) -> CaseResult:
-        return run_case(frozen, case, spec_path, simulate)
+        return run_case(frozen, case, spec_path, simulate, inputs)
 
     for result in case_mapper(scheduler, workers)(one, todo):
         on_result(result)

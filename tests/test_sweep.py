@@ -1,3 +1,4 @@
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -19,6 +20,7 @@ from runpattern.sweep import (
     check_cases,
     expand_grid,
     finished_case_ids,
+    inputs_fingerprint,
     parse_vary,
     plan_sweep,
     run_case,
@@ -164,7 +166,7 @@ def test_finished_cases_need_the_same_spec(tmp_path: Path) -> None:
     """A case folder from another base spec, or without --simulate, is not taken as done."""
     spec = _spec_file(tmp_path)
     plan = plan_sweep(spec, ["gait.speed=1"])
-    result = run_case(plan.document, plan.cases[0], spec, simulate=False)
+    result = run_case(plan.document, plan.cases[0], spec, simulate=False, inputs=plan.inputs)
     folder = tmp_path / CASES_FOLDER / result.case_id
     folder.mkdir(parents=True)
     for name, content in result.files.items():
@@ -173,8 +175,28 @@ def test_finished_cases_need_the_same_spec(tmp_path: Path) -> None:
     assert finished_case_ids(plan, True, tmp_path / CASES_FOLDER) == set()
     other = plan_sweep(spec, ["gait.speed=1"], ["gait.flight_time=0.1"])
     assert finished_case_ids(other, False, tmp_path / CASES_FOLDER) == set()
+    # Other code or robot files (another inputs fingerprint): not the same case.
+    changed = dataclasses.replace(plan, inputs="0" * 64)
+    assert finished_case_ids(changed, False, tmp_path / CASES_FOLDER) == set()
     (folder / CASE_FILE).write_text("{cut")
     assert finished_case_ids(plan, False, tmp_path / CASES_FOLDER) == set()
+
+
+def test_inputs_fingerprint_follows_the_robot_folder_and_nothing_else(tmp_path: Path) -> None:
+    robot = tmp_path / "robot"
+    robot.mkdir()
+    (robot / "robot.yaml").write_text("name: r\n")
+    (robot / "actuators.yaml").write_text("actuators: []\n")
+    spec = tmp_path / "spec.yaml"
+    document = {"robot": "robot/robot.yaml"}
+    first = inputs_fingerprint(document, spec)
+    assert len(first) == 64 and first == inputs_fingerprint(document, spec)  # deterministic
+    (tmp_path / "elsewhere.txt").write_text("not the robot's")
+    assert inputs_fingerprint(document, spec) == first
+    (robot / "actuators.yaml").write_text("actuators: [changed]\n")
+    assert inputs_fingerprint(document, spec) != first
+    # Without a robot the fingerprint is the package's alone, still a digest.
+    assert len(inputs_fingerprint({}, spec)) == 64
 
 
 def test_sweep_command_writes_rows_per_case_and_quantity(tmp_path: Path) -> None:
