@@ -57,7 +57,7 @@ from .walking import LegJoints, StanceBody, WalkStabiliser
 
 __all__ = [
     "ControllerInputs",
-    "ankle_sole_rectangle",
+    "ankle_sole_rectangles",
     "build_controller",
     "controller_gains",
     "knee_lever_m_rad",
@@ -183,34 +183,42 @@ def stabilised_options_for_sole(
     )
 
 
-def ankle_sole_rectangle(inputs: ControllerInputs, soles: Sequence[RobotSole]) -> SoleRectangle:
-    """The walking stabiliser's sole: the support rectangle relative to the ankle joint.
+def ankle_sole_rectangles(
+    inputs: ControllerInputs, soles: Sequence[RobotSole]
+) -> tuple[SoleRectangle, ...]:
+    """The walking stabiliser's soles: each foot's support rectangle about its own ankle.
 
-    Its centre is given ahead of and left of the leg's last joint (the ankle), in
-    the sole frame's axes at the zero pose; across the sole it is made symmetric
-    about the ankle, the smaller side on both sides, so one rectangle serves
-    both feet.
+    Each rectangle is the foot's sole extent relative to its leg's last joint (the
+    ankle), in the sole frame's axes at the zero pose (x forward, y left): an ankle
+    off the sole's centre gives an off-centre rectangle, so the CoP bound keeps the
+    foot's whole sole, not the smaller side mirrored.
+
+    Raises:
+        SimulationError: An ankle outside its sole's support rectangle.
     """
     robot = inputs.robot
     q = robot.q_from(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), robot.neutral_joint_angles_rad())
-    centres_x, half_widths = [], []
+    rectangles = []
     for leg, sole in zip(robot.description.legs, soles, strict=True):
         pose = robot.frame_pose(q, leg.sole.name)
         ankle = robot.joint_axis(q, leg.joint_names[-1]).origin_in_world
         offset = pose.rotation_in_world.T @ (pose.position_in_world - ankle)
-        centre_x = sole.centre_in_sole_m[0]
-        centres_x.append(float(offset[0]) + centre_x)
-        y_offset = float(offset[1])
-        half_widths.append(min(sole.y_max_m + y_offset, -(sole.y_min_m + y_offset)))
-    half_width = min(half_widths)
-    if half_width <= 0.0:
-        raise SimulationError("the ankle lies outside the sole's support rectangle across it")
-    return SoleRectangle(
-        center_x_m=centres_x[0],
-        center_y_m=0.0,
-        half_length_m=min(s.half_length_m for s in soles),
-        half_width_m=half_width,
-    )
+        x_min_m, x_max_m = sole.x_min_m + float(offset[0]), sole.x_max_m + float(offset[0])
+        y_min_m, y_max_m = sole.y_min_m + float(offset[1]), sole.y_max_m + float(offset[1])
+        if not (x_min_m < 0.0 < x_max_m and y_min_m < 0.0 < y_max_m):
+            raise SimulationError(
+                f"the {leg.side} ankle lies outside its sole's support rectangle "
+                f"(x {x_min_m:.4f} … {x_max_m:.4f} m, y {y_min_m:.4f} … {y_max_m:.4f} m)"
+            )
+        rectangles.append(
+            SoleRectangle(
+                center_x_m=float(offset[0]) + sole.centre_in_sole_m[0],
+                center_y_m=0.5 * (y_min_m + y_max_m),
+                half_length_m=sole.half_length_m,
+                half_width_m=0.5 * (y_max_m - y_min_m),
+            )
+        )
+    return tuple(rectangles)
 
 
 def overridden_joints(
@@ -259,10 +267,10 @@ def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> 
     paper_pd = PaperPDController(gains, landing_legs=legs, gravity_m_s2=inputs.gravity_m_s2)
     if not uses_walk_stabiliser(settings.kind, gait):
         return paper_pd
-    sole = ankle_sole_rectangle(inputs, sole_rectangles(inputs.robot))
+    soles = ankle_sole_rectangles(inputs, sole_rectangles(inputs.robot))
     stance_legs = _stabilised_legs(inputs)
     body = walk_stance_body(inputs, stance_legs[0], gains)
-    return WalkStabiliser(paper_pd, stance_legs, sole, body, settings.walk)
+    return WalkStabiliser(paper_pd, stance_legs, soles, body, settings.walk)
 
 
 def walk_stance_body(
@@ -320,15 +328,37 @@ def knee_lever_m_rad(robot: RobotModel, roles: RoleTable, leg: LegJoints) -> flo
 
 
 def _stabilised_legs(inputs: ControllerInputs) -> list[LegJoints]:
-    """The (left, right) legs' hip roll, hip pitch, ankle pitch, ankle roll and knee joints."""
+    """The (left, right) legs' hip roll, hip pitch, ankle pitch, ankle roll and knee joints.
+
+    Each joint's axis sign is that of its axis along the body's x (roll) or y (pitch)
+    in the role table (the zero pose): −1 where it turns about −x or −y.
+    """
     roles = inputs.roles
-    return [
-        LegJoints(
-            roles.joint_of(leg.side, "hip_roll"),
-            roles.joint_of(leg.side, "hip_pitch"),
-            roles.joint_of(leg.side, "ankle_pitch"),
-            roles.joint_of(leg.side, "ankle_roll"),
-            roles.joint_of(leg.side, "knee"),
+    legs = []
+    for leg in inputs.robot.description.legs:
+        hip_roll, hip_pitch, ankle_pitch, ankle_roll = (
+            roles.joint_of(leg.side, role) for role in _STABILISED_ROLES
         )
-        for leg in inputs.robot.description.legs
-    ]
+        signs = [
+            1.0 if roles[name].axis_in_body[axis] >= 0.0 else -1.0
+            for name, axis in zip(
+                (hip_roll, hip_pitch, ankle_pitch, ankle_roll), _STABILISED_ROLE_AXES, strict=True
+            )
+        ]
+        legs.append(
+            LegJoints(
+                hip_roll,
+                hip_pitch,
+                ankle_pitch,
+                ankle_roll,
+                knee=roles.joint_of(leg.side, "knee"),
+                axis_signs=(signs[0], signs[1], signs[2], signs[3]),
+            )
+        )
+    return legs
+
+
+#: The roles of :class:`LegJoints`' first four joints, in its order.
+_STABILISED_ROLES = ("hip_roll", "hip_pitch", "ankle_pitch", "ankle_roll")
+#: The body axis (0: x, 1: y) each of those roles turns about.
+_STABILISED_ROLE_AXES = (0, 1, 1, 0)

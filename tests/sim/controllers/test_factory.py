@@ -87,7 +87,7 @@ def test_each_setting_selects_its_controller(request, kind, landing, gait, expec
     assert type(controller) is expected
     if isinstance(controller, WalkStabiliser):
         assert isinstance(controller.inner, PaperPDController)
-        assert controller.inner.landing is None and controller.sole == SOLE
+        assert controller.inner.landing is None and controller.soles == (SOLE, SOLE)
 
 
 def test_the_landing_modification_only_where_asked_and_only_on_a_run(robot, run_inputs) -> None:

@@ -60,6 +60,11 @@ bound and the attitude feedback add margin.
 
 Angles are the base's fixed-axis roll and pitch; the hip axes are taken as the
 world's x and y, which holds while the trunk's yaw and tilt stay small (a walk).
+Every torque above is about +x (roll) or +y (pitch); a joint that turns about −x
+or −y (iCub's hip pitches, its right hip and ankle rolls) gets it with its sign
+flipped (:attr:`LegJoints.axis_signs`, from the joint's axis in the role table).
+Each foot has its own sole rectangle about its ankle: an ankle off the sole's
+centre (iCub's, 5 mm inside) leaves the CoP more room on the outer side.
 """
 
 from __future__ import annotations
@@ -237,10 +242,14 @@ class LegJoints:
     """Names of the joints of one leg the stabiliser acts on.
 
     Attributes:
-        hip_roll: Hip roll joint (axis x).
-        hip_pitch: Hip pitch joint (axis y).
-        ankle_pitch: Ankle pitch joint (axis y, positive toes down).
-        ankle_roll: Ankle roll joint (axis x).
+        hip_roll: Hip roll joint (axis ±x).
+        hip_pitch: Hip pitch joint (axis ±y).
+        ankle_pitch: Ankle pitch joint (axis ±y; about +y, positive is toes down).
+        ankle_roll: Ankle roll joint (axis ±x).
+        knee: Knee joint, or None (no heave damping).
+        axis_signs: Sign (+1 or −1) of the (hip_roll, hip_pitch, ankle_pitch,
+            ankle_roll) joint axes along the body's +x, +y, +y, +x in the zero pose:
+            a torque about the body axis is the joint torque times the sign.
     """
 
     hip_roll: str
@@ -248,6 +257,7 @@ class LegJoints:
     ankle_pitch: str
     ankle_roll: str
     knee: str | None = None
+    axis_signs: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
 
 
 def cop_bounded_ankle_torques(
@@ -303,7 +313,7 @@ class WalkStabiliser(Controller):
     Args:
         inner: The reference-tracking controller (the paper's PD, eq. 23).
         legs: Joints of the (left, right) legs.
-        sole: The sole rectangle of both feet (mirror-symmetric feet share it).
+        soles: The (left, right) feet's sole rectangles, each about its own ankle.
         body: The body a loaded ankle carries (mass, CoM height, the ankles' stiffness).
         settings: Gains and limits.
 
@@ -318,16 +328,16 @@ class WalkStabiliser(Controller):
         self,
         inner: Controller,
         legs: Sequence[LegJoints],
-        sole: SoleRectangle,
+        soles: Sequence[SoleRectangle],
         body: StanceBody,
         settings: WalkStabiliserSettings | None = None,
     ) -> None:
         self.inner = inner
         self.legs = tuple(legs)
-        self.sole = sole
+        self.soles = tuple(soles)
         self.body = body
         self.settings = settings or WalkStabiliserSettings()
-        _check(self.legs, sole, body, self.settings)
+        _check(self.legs, self.soles, body, self.settings)
         self.stance_ankle_kv_Nms_rad = self._stance_ankle_kv(self.settings, body)
         self.attitude_kp_Nm_rad = self._attitude_kp(self.settings, body)
         self.stance_heave_kv_Ns_m = leg_heave_damping_Ns_m(
@@ -414,8 +424,8 @@ class WalkStabiliser(Controller):
         rate_error = self._dq_ref[k] - dq
         # The body's heave error [m/s]: planned less measured vertical velocity of the base.
         heave_error_m_s = float(self._vz_ref_m_s[k] - base_state.linear_velocity_in_world[2])
-        legs = zip(self._indices, self._knees, loads, readings, strict=True)
-        for joints, knee, load_N, reading in legs:
+        legs = zip(self.legs, self.soles, self._indices, self._knees, loads, readings, strict=True)
+        for leg, sole, joints, knee, load_N, reading in legs:
             if load_N >= self.settings.min_load_N:
                 if knee is not None:
                     tau[knee] += self._heave_torque_Nm(load_N, heave_error_m_s)
@@ -423,8 +433,8 @@ class WalkStabiliser(Controller):
                 fx, fy = reading.horizontal_force_in_world_N
                 force_in_foot_N = (cos_yaw * fx + sin_yaw * fy, -sin_yaw * fx + cos_yaw * fy)
                 self._stance_leg(
-                    tau, joints, load_N, share, attitude, rate_error, force_in_foot_N,
-                    reading.ankle_height_m,
+                    tau, joints, leg.axis_signs, sole, load_N, share, attitude, rate_error,
+                    force_in_foot_N, reading.ankle_height_m,
                 )  # fmt: skip
         return tau
 
@@ -439,7 +449,7 @@ class WalkStabiliser(Controller):
         return float(self.body.knee_lever_m_rad * force_N)
 
     def _attitude_torques_Nm(self, base_state: BaseState) -> FloatArray:
-        """(roll, pitch) hip torques in [N·m] of the trunk attitude feedback, before sharing."""
+        """(roll, pitch) torques in [N·m] about +x, +y of the trunk attitude feedback, unshared."""
         s = self.settings
         tilt_rad = base_state.rpy_rad[:2]
         rate_rad_s = base_state.angular_velocity_in_world[:2]
@@ -451,6 +461,8 @@ class WalkStabiliser(Controller):
         self,
         tau: FloatArray,
         joints: tuple[int, int, int, int],
+        axis_signs: tuple[float, float, float, float],
+        sole: SoleRectangle,
         load_N: float,
         share: float,
         attitude_Nm: FloatArray,
@@ -458,23 +470,30 @@ class WalkStabiliser(Controller):
         force_in_foot_N: tuple[float, float],
         ankle_height_m: float,
     ) -> None:
-        """Damp and clip a loaded leg's ankles; add its share of the attitude feedback."""
+        """Damp and clip a loaded leg's ankles; add its share of the attitude feedback.
+
+        The damping acts in joint coordinates; the CoP bound and the attitude
+        feedback about the body's +x / +y, turned into joint torques by the axis signs.
+        """
         hip_roll, hip_pitch, ankle_pitch, ankle_roll = joints
+        hip_roll_sign, hip_pitch_sign, ankle_pitch_sign, ankle_roll_sign = axis_signs
         carried = min(load_N / self.body.weight_N, 1.0)
         kv_pitch, kv_roll = self.stance_ankle_kv_Nms_rad
         pitch_Nm = tau[ankle_pitch] + carried * kv_pitch * rate_error_rad_s[ankle_pitch]
         roll_Nm = tau[ankle_roll] + carried * kv_roll * rate_error_rad_s[ankle_roll]
-        tau[ankle_pitch], tau[ankle_roll] = cop_bounded_ankle_torques(
-            pitch_Nm,
-            roll_Nm,
+        pitch_about_y_Nm, roll_about_x_Nm = cop_bounded_ankle_torques(
+            ankle_pitch_sign * pitch_Nm,
+            ankle_roll_sign * roll_Nm,
             load_N,
-            self.sole,
+            sole,
             self.settings.cop_margin_m,
             force_in_foot_N,
             ankle_height_m,
         )
-        tau[hip_roll] += share * attitude_Nm[0]
-        tau[hip_pitch] += share * attitude_Nm[1]
+        tau[ankle_pitch] = ankle_pitch_sign * pitch_about_y_Nm
+        tau[ankle_roll] = ankle_roll_sign * roll_about_x_Nm
+        tau[hip_roll] += hip_roll_sign * share * attitude_Nm[0]
+        tau[hip_pitch] += hip_pitch_sign * share * attitude_Nm[1]
 
 
 def _load_N(reading: ContactReading) -> float:
@@ -483,11 +502,19 @@ def _load_N(reading: ContactReading) -> float:
 
 
 def _check(
-    legs: tuple[LegJoints, ...], sole: SoleRectangle, body: StanceBody, s: WalkStabiliserSettings
+    legs: tuple[LegJoints, ...],
+    soles: tuple[SoleRectangle, ...],
+    body: StanceBody,
+    s: WalkStabiliserSettings,
 ) -> None:
     """Raise SimulationError naming the first setting out of range."""
     if len(legs) != 2:
         raise SimulationError(f"legs: {len(legs)} given; the stabiliser needs (left, right)")
+    if len(soles) != 2:
+        raise SimulationError(f"soles: {len(soles)} given; the stabiliser needs (left, right)")
+    for leg in legs:
+        if any(sign not in (1.0, -1.0) for sign in leg.axis_signs):
+            raise SimulationError(f"axis_signs = {leg.axis_signs!r}: each must be +1 or -1")
     ankle_kv = s.stance_ankle_kv_Nms_rad
     checks = {
         "body.mass_kg": (body.mass_kg, body.mass_kg > 0.0),
@@ -501,8 +528,14 @@ def _check(
             s.stance_ankle_damping_ratio,
             s.stance_ankle_damping_ratio >= 0.0,
         ),
-        "sole.half_length_m": (sole.half_length_m, sole.half_length_m > 0.0),
-        "sole.half_width_m": (sole.half_width_m, sole.half_width_m > 0.0),
+        "sole.half_length_m": (
+            min(sole.half_length_m for sole in soles),
+            min(sole.half_length_m for sole in soles) > 0.0,
+        ),
+        "sole.half_width_m": (
+            min(sole.half_width_m for sole in soles),
+            min(sole.half_width_m for sole in soles) > 0.0,
+        ),
         "cop_margin_m": (s.cop_margin_m, s.cop_margin_m >= 0.0),
         "attitude_kp_Nm_rad": (
             s.attitude_kp_Nm_rad,

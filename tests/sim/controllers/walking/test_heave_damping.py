@@ -78,7 +78,7 @@ def _contacts(left_N: float, right_N: float) -> FootContacts:
 
 def _torques(left_N: float, right_N: float, vz_m_s: float, ratio: float = 0.2) -> np.ndarray:
     settings = WalkStabiliserSettings(attitude_kp_Nm_rad=0.0, stance_heave_damping_ratio=ratio)
-    stabiliser = WalkStabiliser(_Zero(), LEGS, SOLE, BODY, settings)
+    stabiliser = WalkStabiliser(_Zero(), LEGS, (SOLE, SOLE), BODY, settings)
     # Planned standing still: the base's planned vertical velocity is 0.
     refs = JointReferences.constant(JOINTS, np.zeros(len(JOINTS)), (0.0, 0.0, 0.7), 0.01, 1e-3)
     stabiliser.reset(refs, 1e-3)
@@ -108,7 +108,7 @@ def test_a_loaded_knee_pushes_a_sinking_body_up_by_its_load():
 def test_heave_damping_ratio_below_zero_is_refused():
     settings = WalkStabiliserSettings(stance_heave_damping_ratio=-0.1)
     with pytest.raises(SimulationError, match="stance_heave_damping_ratio"):
-        WalkStabiliser(_Zero(), LEGS, SOLE, BODY, settings)
+        WalkStabiliser(_Zero(), LEGS, (SOLE, SOLE), BODY, settings)
 
 
 def test_knee_lever_of_hrp1_is_the_two_link_law_of_cosines():

@@ -31,6 +31,7 @@ from runpattern.sim.zmp import centre_of_pressure
 
 ROOT = Path(__file__).resolve().parents[4]
 HRP1_SOLE = SoleRectangle(0.0, 0.0, 0.12, 0.07)  # 0.24 × 0.14 m box under the ankle
+SOLES = (HRP1_SOLE, HRP1_SOLE)
 JOINTS = (
     "l_hip_roll", "l_hip_pitch", "l_ankle_pitch", "l_ankle_roll",
     "r_hip_roll", "r_hip_pitch", "r_ankle_pitch", "r_ankle_roll",
@@ -109,7 +110,7 @@ def _contacts(
 
 
 def _stabiliser(tau: np.ndarray, settings: WalkStabiliserSettings | None = None) -> WalkStabiliser:
-    stabiliser = WalkStabiliser(_Constant(tau), LEGS, HRP1_SOLE, BODY, settings)
+    stabiliser = WalkStabiliser(_Constant(tau), LEGS, SOLES, BODY, settings)
     refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
     stabiliser.reset(refs, 1e-3)
     return stabiliser
@@ -203,7 +204,7 @@ def test_derived_attitude_stiffness_per_axis_when_none_is_given():
     # m h² ω² + m g h = 22932 + 803.439 = 23735.439 N·m/rad less each ankle's stiffness.
     body = StanceBody(117.0, 9.81, 0.7, (1e4, 5e3))
     settings = WalkStabiliserSettings(attitude_kv_Nms_rad=0.0)
-    stabiliser = WalkStabiliser(_Constant(np.zeros(8)), LEGS, HRP1_SOLE, body, settings)
+    stabiliser = WalkStabiliser(_Constant(np.zeros(8)), LEGS, SOLES, body, settings)
     refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
     stabiliser.reset(refs, 1e-3)
     roll_kp, pitch_kp = 23735.439 - 5e3, 23735.439 - 1e4
@@ -242,23 +243,90 @@ def test_cop_bound_with_the_horizontal_force_times_the_ankle_height():
     assert tau[3] == pytest.approx(70.0, abs=1e-9)
 
 
+def _flipped(sign: float = -1.0) -> LegJoints:
+    """The right leg with its hip roll, hip pitch and ankle roll turning about −x, −y, −x."""
+    return LegJoints(
+        "r_hip_roll", "r_hip_pitch", "r_ankle_pitch", "r_ankle_roll",
+        axis_signs=(sign, sign, 1.0, sign),
+    )  # fmt: skip
+
+
+def _right_stance(legs, soles, inner_tau: np.ndarray, base: BaseState) -> np.ndarray:
+    settings = WalkStabiliserSettings(
+        attitude_kp_Nm_rad=5e3, attitude_kv_Nms_rad=0.0, stance_ankle_kv_Nms_rad=0.0
+    )
+    stabiliser = WalkStabiliser(_Constant(inner_tau), legs, soles, BODY, settings)
+    refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
+    stabiliser.reset(refs, 1e-3)
+    return stabiliser.torques(0.0, np.zeros(8), np.zeros(8), base, _contacts(0.0, 1000.0))
+
+
+def test_a_flipped_joint_axis_gets_the_mirrored_joint_torque():
+    # Right foot alone, 1000 N; roll 0.01 rad, pitch −0.02 rad, attitude kp 5e3 N·m/rad:
+    # about +x / +y the hips must give 50 and −100 N·m. A hip turning about −x / −y does
+    # that with joint torques −50 and +100 N·m.
+    inner = np.zeros(8)
+    inner[7] = 500.0  # right ankle roll joint torque asked [N·m]
+    sole = SoleRectangle(0.0, 0.01, 0.12, 0.07)  # 1 cm left of the ankle
+    base = _base(0.01, -0.02)
+    plain = _right_stance(LEGS, (sole, sole), inner, base)
+    flipped = _right_stance((LEGS[0], _flipped()), (sole, sole), inner, base)
+    np.testing.assert_allclose(plain[4:6], [50.0, -100.0], atol=1e-9)
+    np.testing.assert_allclose(flipped[4:6], [-50.0, 100.0], atol=1e-9)
+    # Ankle roll: the bound about +x is [−(0.01 + 0.05), −(0.01 − 0.05)] · 1000 = [−60, 40]
+    # N·m. About +x the joint asks +500 → 40; about −x it asks −500 → −60, joint +60.
+    assert plain[7] == pytest.approx(40.0, abs=1e-9)
+    assert flipped[7] == pytest.approx(60.0, abs=1e-9)
+    # The other leg and the unflipped ankle pitch are untouched.
+    np.testing.assert_array_equal(flipped[:4], plain[:4])
+    assert flipped[6] == plain[6] == 0.0
+
+
+def test_each_foot_has_its_own_off_centre_sole():
+    # iCub-like: a 72 mm wide sole whose centre lies 5 mm outboard of the ankle (left foot
+    # +5 mm, right −5 mm). With the 2 cm margin the CoP may go 0.005 ± 0.016 m, so on the
+    # left foot roll ∈ [−0.021, 0.011] · 1000 N·m, on the right [−0.011, 0.021] · 1000.
+    left = SoleRectangle(0.0, 0.005, 0.08, 0.036)
+    right = SoleRectangle(0.0, -0.005, 0.08, 0.036)
+    settings = WalkStabiliserSettings(attitude_kp_Nm_rad=0.0, stance_ankle_kv_Nms_rad=0.0)
+    inner = np.zeros(8)
+    inner[3], inner[7] = -500.0, 500.0  # both ankle rolls push the CoP outboard
+    stabiliser = WalkStabiliser(_Constant(inner), LEGS, (left, right), BODY, settings)
+    refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
+    stabiliser.reset(refs, 1e-3)
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), _base(), _contacts(1000.0, 1000.0))
+    assert tau[3] == pytest.approx(-21.0, abs=1e-9)
+    assert tau[7] == pytest.approx(21.0, abs=1e-9)
+    # Inboard: 11 N·m each way, the narrow side.
+    inner[3], inner[7] = 500.0, -500.0
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), _base(), _contacts(1000.0, 1000.0))
+    assert tau[3] == pytest.approx(11.0, abs=1e-9)
+    assert tau[7] == pytest.approx(-11.0, abs=1e-9)
+
+
 def test_bad_settings_and_unknown_joints_are_refused():
     with pytest.raises(SimulationError, match="cop_margin_m"):
-        WalkStabiliser(_Constant(np.zeros(8)), LEGS, HRP1_SOLE, BODY, WalkStabiliserSettings(-0.01))
+        WalkStabiliser(_Constant(np.zeros(8)), LEGS, SOLES, BODY, WalkStabiliserSettings(-0.01))
     with pytest.raises(SimulationError, match=r"sole\.half_width_m"):
-        WalkStabiliser(_Constant(np.zeros(8)), LEGS, SoleRectangle(0.0, 0.0, 0.1, 0.0), BODY)
+        WalkStabiliser(
+            _Constant(np.zeros(8)), LEGS, (HRP1_SOLE, SoleRectangle(0.0, 0.0, 0.1, 0.0)), BODY
+        )
     with pytest.raises(SimulationError, match="legs"):
-        WalkStabiliser(_Constant(np.zeros(8)), LEGS[:1], HRP1_SOLE, BODY)
+        WalkStabiliser(_Constant(np.zeros(8)), LEGS[:1], SOLES, BODY)
+    with pytest.raises(SimulationError, match="soles"):
+        WalkStabiliser(_Constant(np.zeros(8)), LEGS, (HRP1_SOLE,), BODY)
+    with pytest.raises(SimulationError, match="axis_signs"):
+        WalkStabiliser(_Constant(np.zeros(8)), (LEGS[0], _flipped(0.5)), SOLES, BODY)
     with pytest.raises(SimulationError, match="stance_rocking_rad_s"):
         WalkStabiliser(
-            _Constant(np.zeros(8)), LEGS, HRP1_SOLE, BODY,
+            _Constant(np.zeros(8)), LEGS, SOLES, BODY,
             WalkStabiliserSettings(stance_rocking_rad_s=-1.0),
         )  # fmt: skip
     with pytest.raises(SimulationError, match="com_height_above_ankle_m"):
         WalkStabiliser(
-            _Constant(np.zeros(8)), LEGS, HRP1_SOLE, StanceBody(117.0, 9.81, 0.0, (1e5, 1e5))
+            _Constant(np.zeros(8)), LEGS, SOLES, StanceBody(117.0, 9.81, 0.0, (1e5, 1e5))
         )
-    stabiliser = WalkStabiliser(_Constant(np.zeros(2)), LEGS, HRP1_SOLE, BODY)
+    stabiliser = WalkStabiliser(_Constant(np.zeros(2)), LEGS, SOLES, BODY)
     refs = JointReferences.constant(("a", "b"), np.zeros(2), (0.0, 0.0, 0.7), 0.01, 1e-3)
     with pytest.raises(SimulationError, match="l_hip_roll"):
         stabiliser.reset(refs, 1e-3)
