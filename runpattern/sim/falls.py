@@ -69,6 +69,8 @@ class FallDetector:
             return Fall(
                 time_s,
                 FallReason.TRUNK_TILT,
-                f"trunk tilt {np.rad2deg(tilt):.1f} deg > {np.rad2deg(self.max_tilt_rad):.1f} deg",
+                # The first sample past the bound is barely past it: say "passed", not "a > a".
+                f"trunk tilt passed {np.rad2deg(self.max_tilt_rad):.1f} deg "
+                f"({np.rad2deg(tilt):.3f} deg)",
             )
         return None
