@@ -23,9 +23,11 @@ from numpy.typing import NDArray
 
 from runpattern.errors import RobotDescriptionError, SimulationError, SpecError
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
+from runpattern.kinematics.multibody_zmp import multibody_zmp_in_world
 from runpattern.kinematics.whole_body import JointTrajectory, WholeBodyKinematics
 from runpattern.pattern.gaits import GaitSolution
 from runpattern.pattern.trajectory import GaitKind, Pattern, Phase
+from runpattern.pattern.walking import correct_walking_pattern
 from runpattern.robot.actuators import ActuatorTable, load_actuator_table
 from runpattern.robot.masses import MassCheck, check_link_masses
 from runpattern.robot.model import RobotModel
@@ -52,10 +54,11 @@ from runpattern.sim.settings import ControllerKind, RunSettings, SimulationSetti
 from runpattern.sim.snapshots import CameraSettings
 from runpattern.sim.summary import complete_runs, ground_contacts, rising_edges
 from runpattern.sim.zmp import ZmpReference, zmp_summary
-from runpattern.spec import GaitSpec, solve_gait
+from runpattern.spec import GaitSpec, WalkSpec, solve_gait
 
 __all__ = [
     "GIF_FRAME_MS",
+    "MULTIBODY_ZMP_ITERATIONS",
     "SimulationPlan",
     "build_plan_controller",
     "duration_s",
@@ -70,6 +73,9 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: Multibody-ZMP corrections of a walk's CoM (Kajita 2003); each costs one IK solve.
+MULTIBODY_ZMP_ITERATIONS = 2
 
 #: Camera of the frames and GIF: a side view close enough to see the legs (Fig. 11).
 RUN_CAMERA = CameraSettings(width_px=480, height_px=360, distance_m=2.4, target_height_m=0.7)
@@ -141,7 +147,12 @@ def plan_simulation(
     solution = solve_gait(spec, height_offset_m=description.pendulum.height_offset_m)
     _check_reach(robot, roles, solution)
     _check_controller(spec, settings, robot, roles, solution)
-    trajectory = WholeBodyKinematics(robot).solve(solution.pattern, progress=progress)
+    kinematics = WholeBodyKinematics(robot)
+    trajectory = kinematics.solve(solution.pattern, progress=progress)
+    if isinstance(spec, WalkSpec):
+        solution, trajectory = _follow_planned_zmp(
+            spec, robot, kinematics, solution, trajectory, progress
+        )
     references = JointReferences.from_trajectory(trajectory, solution.pattern.phase)
     return SimulationPlan(
         spec,
@@ -155,6 +166,33 @@ def plan_simulation(
         roles,
         masses,
     )
+
+
+def _follow_planned_zmp(
+    spec: WalkSpec,
+    robot: RobotModel,
+    kinematics: WholeBodyKinematics,
+    solution: GaitSolution,
+    trajectory: JointTrajectory,
+    progress: ProgressCallback | None,
+) -> tuple[GaitSolution, JointTrajectory]:
+    """Correct a walk's CoM until the robot's multibody ZMP follows the planned one.
+
+    :data:`MULTIBODY_ZMP_ITERATIONS` times: the multibody ZMP of the joint
+    references, its error against the plan, the CoM moved by preview control of
+    that error (:func:`~runpattern.pattern.walking.correct_walking_pattern`), the
+    IK solved again. The pattern's ZMP reference stays the plan.
+    """
+    params = spec.walking_parameters(robot.description.pendulum.height_offset_m)
+    pattern = solution.pattern
+    reference = pattern.zmp_reference_in_world
+    if reference is None:
+        return solution, trajectory
+    for _ in range(MULTIBODY_ZMP_ITERATIONS):
+        zmp = multibody_zmp_in_world(robot, trajectory, params.gravity_m_s2)
+        pattern = correct_walking_pattern(pattern, params, reference - zmp)
+        trajectory = kinematics.solve(pattern, progress=progress)
+    return dataclasses.replace(solution, pattern=pattern), trajectory
 
 
 def _inputs(

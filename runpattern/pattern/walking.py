@@ -14,6 +14,7 @@ offset back.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from dataclasses import dataclass, fields
@@ -49,6 +50,7 @@ from .trajectory import GaitKind, Pattern, Phase
 __all__ = [
     "WalkingParameters",
     "ZmpTracking",
+    "correct_walking_pattern",
     "footstep_plan",
     "generate_walking_pattern",
     "zmp_tracking",
@@ -229,11 +231,7 @@ def generate_walking_pattern(params: WalkingParameters) -> Pattern:
     n_samples = round(plan.duration_s / params.sample_period_s) + 1
     time_s = np.arange(n_samples, dtype=np.float64) * params.sample_period_s
     zmp_reference = zmp_reference_in_world(plan, time_s)
-    model = cart_table_model(params.com_height_m, params.sample_period_s, params.gravity_m_s2)
-    gains = compute_preview_gains(
-        model, params.weight_zmp_error, params.weight_jerk, params.preview_window_s
-    )
-    cart = PreviewController(gains).track(zmp_reference)
+    cart = _preview_controller(params).track(zmp_reference)
     height = np.full((n_samples, 1), params.pattern_height_m)
     zeros = np.zeros((n_samples, 1))
     com_position = np.hstack((cart.position_m, height))
@@ -261,6 +259,60 @@ def generate_walking_pattern(params: WalkingParameters) -> Pattern:
         * (feet.right_position_in_world[:, 0] - com_position[:, 0]),
         target_speed_m_s=np.where(walking, params.speed_m_s, 0.0),
         zmp_reference_in_world=zmp_reference,
+    )
+
+
+def _preview_controller(params: WalkingParameters) -> PreviewController:
+    """The preview servo of the walk's cart table (its height, period, weights, window)."""
+    model = cart_table_model(params.com_height_m, params.sample_period_s, params.gravity_m_s2)
+    gains = compute_preview_gains(
+        model, params.weight_zmp_error, params.weight_jerk, params.preview_window_s
+    )
+    return PreviewController(gains)
+
+
+def correct_walking_pattern(
+    pattern: Pattern, params: WalkingParameters, zmp_error_m: FloatArray
+) -> Pattern:
+    """Move the CoM so that a ZMP error of the pattern's realisation is taken out.
+
+    Kajita et al. 2003's multibody correction: the whole robot following
+    ``pattern`` puts its ZMP at p_mb, off the planned p_ref by the legs' and
+    trunk's own momentum, which the cart table leaves out. Preview control of
+    the same cart table on Δp = p_ref − p_mb gives a CoM displacement Δc whose
+    cart-table ZMP follows Δp; adding Δc (position, velocity, acceleration) to
+    the CoM moves the multibody ZMP by about Δp, onto the plan. The feet, arms,
+    phases and the ZMP reference are kept.
+
+    Args:
+        pattern: A walking pattern generated from ``params``.
+        params: Its walk description; checked first.
+        zmp_error_m: Δp = p_ref − p_mb per sample (N, 2) in [m], x and y.
+
+    Returns:
+        The pattern with its CoM moved by Δc (horizontal only).
+
+    Raises:
+        ParameterError: If ``params`` is invalid.
+        PatternError: If the error's shape does not match the pattern, or it is
+            not finite.
+    """
+    params.check()
+    error = np.asarray(zmp_error_m, dtype=float)
+    if error.shape != (pattern.n_samples, 2):
+        raise PatternError(
+            f"zmp_error_m must have shape ({pattern.n_samples}, 2), got {error.shape}"
+        )
+    shift = _preview_controller(params).track(error)
+    zeros = np.zeros((pattern.n_samples, 1))
+    return dataclasses.replace(
+        pattern,
+        mass_position_in_world=pattern.mass_position_in_world
+        + np.hstack((shift.position_m, zeros)),
+        mass_velocity_in_world=pattern.mass_velocity_in_world
+        + np.hstack((shift.velocity_m_s, zeros)),
+        mass_acceleration_in_world=pattern.mass_acceleration_in_world
+        + np.hstack((shift.acceleration_m_s2, zeros)),
     )
 
 

@@ -13,6 +13,7 @@ from runpattern.errors import ParameterError, PatternError
 from runpattern.pattern.trajectory import GaitKind, Pattern, Phase
 from runpattern.pattern.walking import (
     WalkingParameters,
+    correct_walking_pattern,
     footstep_plan,
     generate_walking_pattern,
     zmp_tracking,
@@ -206,3 +207,53 @@ def test_bad_parameters_raise_parameter_error_naming_the_field(field: str, value
         generate_walking_pattern(params)
     assert caught.value.parameter == field
     assert field in str(caught.value)
+
+
+def _synthetic_multibody_zmp(pattern: Pattern, params: WalkingParameters) -> np.ndarray:
+    """A robot with heavy legs, made up: the cart-table ZMP plus a swing-driven offset.
+
+    The offset (up to 123 mm) follows the feet, not the CoM, as a swing leg's
+    angular momentum does: −(mass ratio 0.2)·(height 0.4 m)/g times the feet's
+    summed horizontal acceleration, differenced on the pattern's grid.
+    """
+    period_s = params.sample_period_s
+    feet = pattern.left_foot_position_in_world[:, :2] + pattern.right_foot_position_in_world[:, :2]
+    feet_acceleration = np.gradient(np.gradient(feet, period_s, axis=0), period_s, axis=0)
+    offset = -0.2 * 0.4 / params.gravity_m_s2 * feet_acceleration
+    return zmp_tracking(pattern, params).zmp_in_world + offset
+
+
+def test_correction_takes_out_a_multibody_zmp_error(
+    pattern: Pattern, params: WalkingParameters
+) -> None:
+    reference = pattern.zmp_reference_in_world
+    assert reference is not None
+    before = np.max(np.linalg.norm(_synthetic_multibody_zmp(pattern, params) - reference, axis=1))
+    corrected = pattern
+    errors_m = []
+    for _ in range(2):
+        error = reference - _synthetic_multibody_zmp(corrected, params)
+        corrected = correct_walking_pattern(corrected, params, error)
+        errors_m.append(
+            np.max(np.linalg.norm(_synthetic_multibody_zmp(corrected, params) - reference, axis=1))
+        )
+    # Measured: 123 mm before, 4.6 / 3.9 mm after one / two corrections (the cart
+    # table's own tracking error, 8.5 mm at the reference's corners, is taken out too).
+    assert before > 0.1
+    assert errors_m[0] < 0.006
+    assert errors_m[1] <= errors_m[0]
+    # Only the CoM moves, horizontally; feet and reference are kept.
+    np.testing.assert_array_equal(
+        corrected.left_foot_position_in_world, pattern.left_foot_position_in_world
+    )
+    np.testing.assert_array_equal(corrected.zmp_reference_in_world, reference)
+    np.testing.assert_array_equal(
+        corrected.mass_position_in_world[:, 2], pattern.mass_position_in_world[:, 2]
+    )
+
+
+def test_correction_refuses_an_error_of_the_wrong_shape(
+    pattern: Pattern, params: WalkingParameters
+) -> None:
+    with pytest.raises(PatternError, match="zmp_error_m"):
+        correct_walking_pattern(pattern, params, np.zeros((pattern.n_samples, 3)))
