@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from runpattern.errors import RobotDescriptionError, SimulationError, SpecError
+from runpattern.errors import KinematicsError, RobotDescriptionError, SimulationError, SpecError
 from runpattern.kinematics.leg_ik import LegIK, make_leg_ik
 from runpattern.kinematics.multibody_zmp import multibody_zmp_in_world
 from runpattern.kinematics.whole_body import JointTrajectory, WholeBodyKinematics
@@ -181,7 +181,9 @@ def _follow_planned_zmp(
     :data:`MULTIBODY_ZMP_ITERATIONS` times: the multibody ZMP of the joint
     references, its error against the plan, the CoM moved by preview control of
     that error (:func:`~runpattern.pattern.walking.correct_walking_pattern`), the
-    IK solved again. The pattern's ZMP reference stays the plan.
+    IK solved again. The pattern's ZMP reference stays the plan. A correction
+    whose IK fails (reach or joint limits) is dropped with the ones after it: the
+    last pattern the robot can follow is kept.
     """
     params = spec.walking_parameters(robot.description.pendulum.height_offset_m)
     pattern = solution.pattern
@@ -190,8 +192,14 @@ def _follow_planned_zmp(
         return solution, trajectory
     for _ in range(MULTIBODY_ZMP_ITERATIONS):
         zmp = multibody_zmp_in_world(robot, trajectory, params.gravity_m_s2)
-        pattern = correct_walking_pattern(pattern, params, reference - zmp)
-        trajectory = kinematics.solve(pattern, progress=progress)
+        corrected = correct_walking_pattern(pattern, params, reference - zmp)
+        try:
+            trajectory_corrected = kinematics.solve(corrected, progress=progress)
+        except KinematicsError:
+            # A corrected CoM a limb cannot follow (iCub's ±35° ankle pitch): keep
+            # the last pattern whose references were within reach and limits.
+            break
+        pattern, trajectory = corrected, trajectory_corrected
     return dataclasses.replace(solution, pattern=pattern), trajectory
 
 
