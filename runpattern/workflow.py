@@ -60,6 +60,7 @@ __all__ = [
     "GIF_FRAME_MS",
     "MULTIBODY_ZMP_ITERATIONS",
     "SimulationPlan",
+    "ZmpCorrection",
     "build_plan_controller",
     "duration_s",
     "leg_lengths_m",
@@ -86,6 +87,25 @@ GIF_FRAME_MS = 50
 
 
 @dataclass(frozen=True)
+class ZmpCorrection:
+    """The multibody-ZMP correction of a walk's CoM, as applied.
+
+    Attributes:
+        asked: Corrections planned (:data:`MULTIBODY_ZMP_ITERATIONS`).
+        applied: Corrections kept: fewer when a corrected pattern left the
+            robot's reach or joint limits (the last feasible one is simulated).
+        largest_error_before_m: Largest horizontal distance in [m] of the joint
+            references' multibody ZMP from the planned ZMP, before any correction.
+        largest_error_after_m: The same for the references simulated.
+    """
+
+    asked: int
+    applied: int
+    largest_error_before_m: float
+    largest_error_after_m: float
+
+
+@dataclass(frozen=True)
 class SimulationPlan:
     """Everything a run needs, computed and checked before the physics starts.
 
@@ -100,6 +120,8 @@ class SimulationPlan:
         settings: The spec's ``sim:`` section as the sim layer's parameters.
         roles: The robot's joint roles, found from its kinematics.
         masses: Its links' masses as pinocchio and pybullet load them.
+        zmp_correction: How a walk's CoM was corrected for its multibody ZMP (None
+            for a run, or a walk without a ZMP reference).
     """
 
     spec: GaitSpec
@@ -112,6 +134,7 @@ class SimulationPlan:
     settings: SimulationSettings
     roles: RoleTable
     masses: MassCheck
+    zmp_correction: ZmpCorrection | None = None
 
     @property
     def run_settings(self) -> RunSettings:
@@ -149,8 +172,9 @@ def plan_simulation(
     _check_controller(spec, settings, robot, roles, solution)
     kinematics = WholeBodyKinematics(robot)
     trajectory = kinematics.solve(solution.pattern, progress=progress)
+    zmp_correction = None
     if isinstance(spec, WalkSpec):
-        solution, trajectory = _follow_planned_zmp(
+        solution, trajectory, zmp_correction = _follow_planned_zmp(
             spec, robot, kinematics, solution, trajectory, progress
         )
     references = JointReferences.from_trajectory(trajectory, solution.pattern.phase)
@@ -165,6 +189,7 @@ def plan_simulation(
         settings,
         roles,
         masses,
+        zmp_correction,
     )
 
 
@@ -175,7 +200,7 @@ def _follow_planned_zmp(
     solution: GaitSolution,
     trajectory: JointTrajectory,
     progress: ProgressCallback | None,
-) -> tuple[GaitSolution, JointTrajectory]:
+) -> tuple[GaitSolution, JointTrajectory, ZmpCorrection | None]:
     """Correct a walk's CoM until the robot's multibody ZMP follows the planned one.
 
     :data:`MULTIBODY_ZMP_ITERATIONS` times: the multibody ZMP of the joint
@@ -189,10 +214,12 @@ def _follow_planned_zmp(
     pattern = solution.pattern
     reference = pattern.zmp_reference_in_world
     if reference is None:
-        return solution, trajectory
+        return solution, trajectory, None
+    error = reference - multibody_zmp_in_world(robot, trajectory, params.gravity_m_s2)
+    before_m = _largest_horizontal_m(error)
+    applied = 0
     for _ in range(MULTIBODY_ZMP_ITERATIONS):
-        zmp = multibody_zmp_in_world(robot, trajectory, params.gravity_m_s2)
-        corrected = correct_walking_pattern(pattern, params, reference - zmp)
+        corrected = correct_walking_pattern(pattern, params, error)
         try:
             trajectory_corrected = kinematics.solve(corrected, progress=progress)
         except KinematicsError:
@@ -200,7 +227,17 @@ def _follow_planned_zmp(
             # the last pattern whose references were within reach and limits.
             break
         pattern, trajectory = corrected, trajectory_corrected
-    return dataclasses.replace(solution, pattern=pattern), trajectory
+        error = reference - multibody_zmp_in_world(robot, trajectory, params.gravity_m_s2)
+        applied += 1
+    record = ZmpCorrection(
+        MULTIBODY_ZMP_ITERATIONS, applied, before_m, _largest_horizontal_m(error)
+    )
+    return dataclasses.replace(solution, pattern=pattern), trajectory, record
+
+
+def _largest_horizontal_m(error_m: FloatArray) -> float:
+    """Largest horizontal length of a (T, 2 or 3) array of ZMP errors in [m]."""
+    return float(np.max(np.linalg.norm(np.asarray(error_m)[:, :2], axis=1)))
 
 
 def _inputs(
@@ -498,6 +535,7 @@ def summary_document(plan: SimulationPlan, result: SimulationResult) -> dict[str
         "rotor_inertia": run.rotor_inertia,
         **_rotor_fields(plan),
         **_mass_fields(plan),
+        **_zmp_correction_fields(plan),
         "landing_modification": controller.landing_modification,
         "torque_limits": run.torque_limits,
         "arm_swing_gain": plan.spec.gait.arm_swing_gain,
@@ -518,6 +556,14 @@ def _rotor_fields(plan: SimulationPlan) -> dict[str, object]:
             "table (gear ratios, rotor inertias): the joints carry their links only",
         }
     return {"rotor_inertia_modelled": True}
+
+
+def _zmp_correction_fields(plan: SimulationPlan) -> dict[str, object]:
+    """A walk's multibody-ZMP correction (absent for a run)."""
+    record = plan.zmp_correction
+    if record is None:
+        return {}
+    return {"walk_zmp_correction": dataclasses.asdict(record)}
 
 
 def _mass_fields(plan: SimulationPlan) -> dict[str, object]:

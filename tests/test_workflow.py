@@ -77,3 +77,21 @@ def test_a_gain_key_naming_no_joint_is_refused_before_the_ik(tmp_path: Path) -> 
     with pytest.raises(SpecError, match=r"^sim\.gains = \['tail'\]: gain key 'tail'"):
         plan_simulation(load_spec(path), path, robot, progress=lambda *a: calls.append(a))
     assert not calls  # refused before the inverse kinematics started
+
+
+def test_a_walks_multibody_zmp_correction_is_applied_and_recorded() -> None:
+    """HRP1's walk: both corrections kept; the references' multibody ZMP nears the plan."""
+    from runpattern.spec import resolve_robot_path
+    from runpattern.workflow import MULTIBODY_ZMP_ITERATIONS, plan_simulation
+
+    path = ROOT / "configs" / "hrp1_walk.yaml"
+    spec = load_spec(path, ["gait.steps=6"])
+    plan = plan_simulation(spec, path, resolve_robot_path(spec, path))
+    record = plan.zmp_correction
+    assert record is not None
+    assert record.asked == record.applied == MULTIBODY_ZMP_ITERATIONS
+    # The uncorrected references of this deep-kneed robot miss the plan by centimetres;
+    # the corrected ones by at most 10 mm (measured 3.5 mm on TALOS's whole walk).
+    assert record.largest_error_before_m > 0.02
+    assert record.largest_error_after_m < 0.01
+    assert record.largest_error_after_m < record.largest_error_before_m / 4
