@@ -9,7 +9,7 @@ one place a controller is built from settings.
 
 from .base import Controller, JointReferences
 from .factory import ControllerInputs, build_controller, controller_gains, uses_walk_stabiliser
-from .gains import PDGain, check_gains, resolve_gains
+from .gains import PDGain, resolve_gains
 from .paper import LandingModification, PaperPDController, landing_table
 from .running import ArmSwingMode, StabilisedController, StabilisedGains, StabilisedOptions
 from .walking import WalkStabiliser, WalkStabiliserSettings
@@ -28,7 +28,6 @@ __all__ = [
     "WalkStabiliser",
     "WalkStabiliserSettings",
     "build_controller",
-    "check_gains",
     "controller_gains",
     "landing_table",
     "resolve_gains",

@@ -17,10 +17,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from runpattern.errors import RobotDescriptionError, SimulationError
-from runpattern.robot.gains import GainTable, check_pd_stability
+from runpattern.errors import SimulationError
+from runpattern.robot.gains import GainTable
 
-__all__ = ["PDGain", "check_gains", "gains_by_role", "gains_of_table", "resolve_gains"]
+__all__ = ["PDGain", "gains_by_role", "gains_of_table", "resolve_gains"]
 
 
 @dataclass(frozen=True)
@@ -103,23 +103,3 @@ def resolve_gains(
         match = next((k for k in keys if k in role), None)
         gains[name] = by_role[match] if match is not None else robot_gains[name]
     return gains
-
-
-def check_gains(gains: Mapping[str, PDGain], table: GainTable) -> None:
-    """Refuse any gain that diverges at the table's step on the joint's inertia.
-
-    Args:
-        gains: Joint name → the gains a controller will use.
-        table: The robot's gain table (each joint's inertia and the step).
-
-    Raises:
-        SimulationError: kv·dt/I ≥ 2 or kp·dt²/I + 2·kv·dt/I ≥ 4 for a joint (the
-            message names the joint, I, kp, kv, dt and the bound).
-    """
-    for name, gain in gains.items():
-        try:
-            check_pd_stability(
-                name, table[name].inertia_kgm2, gain.kp_Nm_rad, gain.kv_Nms_rad, table.dt_s
-            )
-        except RobotDescriptionError as error:
-            raise SimulationError(str(error)) from None

@@ -2,9 +2,9 @@
 
 import pytest
 
-from runpattern.errors import SimulationError
-from runpattern.robot.gains import DerivedGain, GainTable
-from runpattern.sim.controllers.gains import PDGain, check_gains, gains_of_table, resolve_gains
+from runpattern.errors import RobotDescriptionError, SimulationError
+from runpattern.robot.gains import DerivedGain, GainTable, check_pd_stability
+from runpattern.sim.controllers.gains import PDGain, gains_of_table, resolve_gains
 
 ROLES = {
     "l_knee": "knee",
@@ -64,7 +64,7 @@ def test_gains_of_a_table_keep_its_numbers() -> None:
 
 def test_the_issues_light_ankle_under_hrp1_damping_is_refused() -> None:
     # kv = 4 N·m·s/rad on I = 0.0016 kg·m² at 1 ms: kv·dt/I = 2.5 ≥ 2 (diverges).
-    with pytest.raises(SimulationError, match=r"l_ankle_roll.*kv·dt/I = 2\.5"):
-        check_gains({"l_ankle_roll": PDGain(2e3, 4.0)}, _table(0.0016))
+    with pytest.raises(RobotDescriptionError, match=r"l_ankle_roll.*kv·dt/I = 2\.5"):
+        check_pd_stability("l_ankle_roll", 0.0016, 2e3, 4.0, 1e-3)
     # With HRP1's rotor (I = 0.186 kg·m²) the same gains have kv·dt/I = 0.02.
-    check_gains({"l_ankle_roll": PDGain(2e3, 4.0)}, _table(0.186))
+    check_pd_stability("l_ankle_roll", 0.186, 2e3, 4.0, 1e-3)
