@@ -1,4 +1,4 @@
-# Walking of a third-party humanoid: iCub (robots/icub/robot.yaml) at 0.4 m/s,
+# Walking of a third-party humanoid: iCub (robots/icub/robot.yaml) at 0.44 m/s,
 # ZMP preview control on the cart-table model, as configs/hrp1_walk.yaml, with the
 # robot's own gains (derived from its joint inertias, or its robot.yaml's) and its
 # own sole.
@@ -6,16 +6,19 @@ gravity: 9.81              # [m/s^2]
 robot: ../robots/icub/robot.yaml  # relative to this file
 gait:
   kind: walk
-  speed: 0.4               # [m/s]
-  step_period: 0.5         # one step, double + single support [s]
+  speed: 0.44              # [m/s]; the walk's mean is 0.427 (docs/robots.md, Walking)
+  # One step, double + single support [s]: 0.176 m steps. At 0.5 s (0.2 m steps at
+  # 0.4 m/s) the multibody-ZMP correction's CoM asked the rear ankle past its 35 deg
+  # pitch stop (t = 2.594 s) and was dropped; the walk fell at 4.37 s.
+  step_period: 0.4
   double_support_ratio: 0.2
   step_width: 0.15         # lateral distance between the feet [m]
   swing_height: 0.04       # [m]
   steps: 24                # first and last are half steps
   # Whole-body CoM height [m]: the stance's 0.5259 m at l0 = 0.40 m
-  # (`runpattern robot check`) plus 1 mm; the walk's knee and ankle ranges leave a
-  # narrow window (0.5243 m: a stance ankle pitch 0.2 mrad past its 35 deg stop at
-  # 2.55 s; 0.5285 m: a leg 0.8 mm out of reach at 13.46 s).
+  # (`runpattern robot check`) plus 1 mm; the knee and ankle ranges leave a narrow
+  # window (with 0.5 s steps: 0.5243 m put a stance ankle pitch 0.2 mrad past its
+  # 35 deg stop at 2.55 s, 0.5285 m a leg 0.8 mm out of reach at 13.46 s).
   com_height: 0.527
   arm_swing_gain: -0.6     # k_arm (eq. 24)
 preview:

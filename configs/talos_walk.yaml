@@ -46,3 +46,8 @@ sim:
   # 1202 N·m per m/s): TALOS's hopping walk stays up without it but falls with it
   # (zeta 0.05 / 0.1 / 0.2 / 0.5: 11.2 / 12.6 / 16.9 / 9.2 s; docs/robots.md).
   walk_heave_damping_ratio: 0.0
+  # No load sharing in double support either (the default's 0.05 m/s: 75 steps with
+  # bounces, 0.399 m/s, heading peak 19.1 deg, under the 0.4 m/s the walk must make;
+  # 0.01 m/s: 0.460 m/s, 17.5 deg; off: 0.411 m/s, 11.1 deg). TALOS's walk hops and
+  # is sensitive to any change (docs/robots.md, Walking).
+  walk_load_sharing_speed: 0.0

@@ -173,6 +173,8 @@ MAX_KP_NM_RAD = 1e8
 MAX_KV_NMS_RAD = 1e6
 #: Largest CoP margin of the walking stabiliser in [m] (a sole is ~0.2 m long).
 MAX_COP_MARGIN_M = 0.1
+#: Largest load-sharing speed of the walking stabiliser in [m/s] (a swing foot's own speed).
+MAX_LOAD_SHARING_SPEED_M_S = 1.0
 #: Longest swing-gain ramp of the stabilised controller in [s].
 MAX_GAIN_RAMP_S = 1.0
 #: Largest magnitude of the stabilised controller's arm-swing and speed scales [-].
@@ -376,6 +378,13 @@ class SimSpec(_StrictModel):
         description="stabilised walk: damping ratio of the body's bounce on the loaded "
         "knees (0: off)",
     )
+    walk_load_sharing_speed: float = Field(
+        _WALK.load_sharing_speed_m_s,
+        ge=0.0,
+        le=MAX_LOAD_SHARING_SPEED_M_S,
+        description="stabilised walk: speed at which double support lowers a planted foot "
+        "that carries none of its planned load [m/s] (0: load sharing off)",
+    )
 
     def to_settings(self) -> SimulationSettings:
         """The sim layer's parameters for this section: the one mapping of its keys.
@@ -403,6 +412,7 @@ class SimSpec(_StrictModel):
             attitude_kv_Nms_rad=self.walk_attitude_kv,
             stance_ankle_kv_Nms_rad=self.walk_ankle_kv,
             stance_heave_damping_ratio=self.walk_heave_damping_ratio,
+            load_sharing_speed_m_s=self.walk_load_sharing_speed,
         )
         run = RunSettings(
             dt_s=self.dt,

@@ -36,6 +36,13 @@ DT_S = 1e-3
 STANDING_S = 1.0
 #: Simulated time of the short run in [s]: its pattern starts at 0.13 s, about 5 steps.
 SHORT_RUN_S = 1.1
+#: Steps of the short walk (first and last half steps included): 2 s standing, 2.4 s
+#: of walking, 2 s standing.
+SHORT_WALK_STEPS = 6
+#: Least share of the short walk's double-support samples in which both feet carry the
+#: 20 N contact threshold: measured 62 % with the load sharing, 37 % without it (and
+#: without it the walk fell at 5.25 s).
+MIN_DOUBLE_SUPPORT_LOADED = 0.5
 #: Largest trunk tilt in [rad] allowed while standing (1°; on the derived gains the
 #: trunk had pitched 10° back by 0.42 s).
 MAX_STANDING_TILT_RAD = np.radians(1.0)
@@ -92,3 +99,19 @@ def test_icub_runs_its_first_steps_without_falling() -> None:
     assert summary["robot_mass_kg"] == pytest.approx(
         plan.robot.total_mass_kg + MASSLESS_LINK_MASS_KG * len(massless), abs=1e-9
     )
+
+
+def test_icub_walks_a_short_walk_on_both_feet_in_double_support() -> None:
+    path = ROOT / "configs" / "icub_walk.yaml"
+    overrides = [f"gait.steps={SHORT_WALK_STEPS}", "sim.snapshots=0", "sim.gif_frames=0"]
+    spec = load_spec(path, overrides)
+    result = run_plan(plan_simulation(spec, path, resolve_robot_path(spec, path)))
+    assert result.fall is None
+    log = result.log
+    t = log["t"].to_numpy()
+    # The walk's double supports, without the standing before and after it.
+    walking = (t > spec.pattern.start_time + 0.2) & (t < t[-1] - spec.pattern.start_time)
+    double = walking & (log["phase"].to_numpy() == "double_support")
+    both = (log["fz_left"].to_numpy() > 20.0) & (log["fz_right"].to_numpy() > 20.0)
+    assert double.sum() > 0
+    assert both[double].mean() >= MIN_DOUBLE_SUPPORT_LOADED

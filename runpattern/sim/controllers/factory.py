@@ -54,6 +54,12 @@ from .gains import PDGain, gains_of_table, resolve_gains
 from .paper import PaperPDController
 from .running import StabilisedController, StabilisedGains, StabilisedOptions
 from .walking import LegJoints, StanceBody, WalkStabiliser
+from .walking.load_sharing import (
+    FootLift,
+    LoadSharePlan,
+    LoadSharing,
+    double_support_left_share,
+)
 
 __all__ = [
     "ControllerInputs",
@@ -61,8 +67,10 @@ __all__ = [
     "build_controller",
     "controller_gains",
     "knee_lever_m_rad",
+    "load_sharing",
     "overridden_joints",
     "robot_gain_table",
+    "sole_lift_rad_m",
     "stabilised_gains",
     "stabilised_options_for_sole",
     "uses_walk_stabiliser",
@@ -270,7 +278,65 @@ def build_controller(settings: ControllerSettings, inputs: ControllerInputs) -> 
     soles = ankle_sole_rectangles(inputs, sole_rectangles(inputs.robot))
     stance_legs = _stabilised_legs(inputs)
     body = walk_stance_body(inputs, stance_legs[0], gains)
-    return WalkStabiliser(paper_pd, stance_legs, soles, body, settings.walk)
+    sharing = None
+    if settings.walk.load_sharing_speed_m_s > 0.0:
+        sharing = load_sharing(inputs, gains, body, settings.walk.load_sharing_speed_m_s)
+    return WalkStabiliser(paper_pd, stance_legs, soles, body, settings.walk, sharing)
+
+
+def load_sharing(
+    inputs: ControllerInputs,
+    gains: Mapping[str, PDGain],
+    body: StanceBody,
+    speed_m_s: float,
+) -> LoadSharing | None:
+    """The double support's load sharing (:mod:`.walking.load_sharing`) for the inputs' walk.
+
+    The planned share comes from the pattern's ZMP between its feet, each leg's
+    lift from :func:`sole_lift_rad_m` and its PD stiffness, the leg's stiffness
+    along its length from the knee (k_p / r², ``body``; 0 without a knee lever).
+    None for a pattern that plans no ZMP: it gives no share to follow.
+    """
+    pattern = inputs.pattern
+    if pattern.zmp_reference_in_world is None:
+        return None
+    share = double_support_left_share(
+        pattern.left_foot_position_in_world[:, :2],
+        pattern.right_foot_position_in_world[:, :2],
+        pattern.zmp_reference_in_world[:, :2],
+        pattern.contact_left,
+        pattern.contact_right,
+    )
+    plan = LoadSharePlan(float(pattern.time_s[0]), pattern.dt_s, share)
+    lifts = []
+    for leg in inputs.robot.description.legs:
+        rates = sole_lift_rad_m(inputs.robot, inputs.roles, leg.side)
+        names = tuple(rates)
+        lifts.append(FootLift(names, tuple(gains[n].kp_Nm_rad * rates[n] for n in names)))
+    lever = body.knee_lever_m_rad
+    stiffness_N_m = body.knee_kp_Nm_rad / lever**2 if lever != 0.0 else 0.0
+    return LoadSharing(plan, lifts, body.weight_N, stiffness_N_m, speed_m_s)
+
+
+def sole_lift_rad_m(robot: RobotModel, roles: RoleTable, side: str) -> dict[str, float]:
+    """The leg joints' rates ∂θ/∂z in [rad/m] that raise the ``side`` sole straight up.
+
+    At the nominal stance (:func:`~runpattern.robot.gains.nominal_stance_configuration`),
+    the trunk fixed: the leg's 6 × n Jacobian of the sole (linear and angular rows,
+    world axes) solved, in the least-squares sense, for a unit vertical velocity
+    with no rotation.
+    """
+    description = next(leg for leg in robot.description.legs if leg.side == side)
+    q = nominal_stance_configuration(robot, roles)
+    jacobian = robot.frame_jacobian(q, description.sole.name)
+    columns = [BASE_NV + robot.joint_index(name) for name in description.joint_names]
+    lift = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    rates, *_ = np.linalg.lstsq(jacobian[:, columns], lift, rcond=None)
+    return {name: float(rate) for name, rate in zip(description.joint_names, rates, strict=True)}
+
+
+#: Size of the free-flyer's velocity (linear, angular) in pinocchio's v.
+BASE_NV = 6
 
 
 def walk_stance_body(

@@ -3,7 +3,8 @@
 Selected by ``ControllerKind.STABILISED`` on a walk; ``PAPER_PD``
 leaves the walk to eq. 23 alone. The inner controller tracks the IK
 references, τ = k_p (θ_d − θ) + k_v (θ̇_d − θ̇), and four documented terms
-are added on every foot that carries at least ``min_load_N``:
+are added on every foot that carries at least ``min_load_N``, a fifth in double
+support:
 
 1. **CoP bound on the stance ankles.** A flat foot can only transmit an ankle
    moment that keeps the centre of pressure on the sole: with the ground force
@@ -51,6 +52,11 @@ are added on every foot that carries at least ``min_load_N``:
    on the body's rate, not the knee joint's, so the light shank's inertia does not
    bound it (c Δt / m is 0.01-0.13 on HRP1, TALOS and JVRC-1); damping the knee's
    own rate by as much chattered. On JVRC-1's walk it stops the hopping.
+5. **Load sharing in double support** (:mod:`.load_sharing`, on by default, before
+   the CoP bound): the two planted feet's heights are moved apart by the difference
+   of their loads from the share the planned ZMP gives each, so that a landing foot
+   that hovers a millimetre above the ground is lowered onto it. On iCub's walk the
+   front foot carried nothing through its double supports without it.
 
 What each term was worth on configs/hrp1_walk.yaml (24 steps each; smallest depth of
 the measured ZMP inside the support polygon over single support, paper_pd's gains):
@@ -79,6 +85,7 @@ from runpattern.errors import SimulationError
 
 from ...backend import BaseState, ContactReading, FootContacts, SoleRectangle
 from ..base import Controller, JointReferences
+from .load_sharing import DEFAULT_LOAD_SHARING_SPEED_M_S, LoadSharing
 
 __all__ = [
     "DEFAULT_STANCE_ANKLE_DAMPING_RATIO",
@@ -132,6 +139,9 @@ class WalkStabiliserSettings:
         stance_rocking_rad_s: ω in [rad/s] of the derived attitude stiffness.
         stance_heave_damping_ratio: ζ of the heave damping on the loaded knees
             (dimensionless; :func:`leg_heave_damping_Ns_m`); 0 turns it off.
+        load_sharing_speed_m_s: Speed in [m/s] at which the double support's load
+            sharing lowers a planted foot that carries none of the weight it should
+            (:mod:`.load_sharing`); 0 turns load sharing off.
     """
 
     cop_margin_m: float = 0.02
@@ -142,6 +152,7 @@ class WalkStabiliserSettings:
     min_load_N: float = 50.0
     stance_rocking_rad_s: float = DEFAULT_STANCE_ROCKING_RAD_S
     stance_heave_damping_ratio: float = DEFAULT_STANCE_HEAVE_DAMPING_RATIO
+    load_sharing_speed_m_s: float = DEFAULT_LOAD_SHARING_SPEED_M_S
 
 
 @dataclass(frozen=True)
@@ -316,6 +327,8 @@ class WalkStabiliser(Controller):
         soles: The (left, right) feet's sole rectangles, each about its own ankle.
         body: The body a loaded ankle carries (mass, CoM height, the ankles' stiffness).
         settings: Gains and limits.
+        load_sharing: The double support's foot-force difference control (term 5), or
+            None.
 
     Raises:
         SimulationError: Settings out of range (on construction), or a leg joint the
@@ -331,8 +344,10 @@ class WalkStabiliser(Controller):
         soles: Sequence[SoleRectangle],
         body: StanceBody,
         settings: WalkStabiliserSettings | None = None,
+        load_sharing: LoadSharing | None = None,
     ) -> None:
         self.inner = inner
+        self.load_sharing = load_sharing
         self.legs = tuple(legs)
         self.soles = tuple(soles)
         self.body = body
@@ -387,6 +402,8 @@ class WalkStabiliser(Controller):
     def reset(self, references: JointReferences, dt_s: float) -> None:
         """Reset the inner controller and look up the leg joints' columns."""
         self.inner.reset(references, dt_s)
+        if self.load_sharing is not None:
+            self.load_sharing.reset(references.joint_names, dt_s)
         self._vz_ref_m_s = references.base_velocity_ref_in_world[:, 2]
         self._dq_ref = references.dq_ref_rad_s
         self._dt_s = dt_s
@@ -417,6 +434,9 @@ class WalkStabiliser(Controller):
         tau = np.array(self.inner.torques(t, q, dq, base_state, contacts), dtype=float)
         readings = (contacts.left, contacts.right)
         loads = (_load_N(contacts.left), _load_N(contacts.right))
+        if self.load_sharing is not None:
+            # Before the CoP bound, which then clips the ankles' share of it too.
+            self.load_sharing.add_torques(t, loads, tau)
         attitude = self._attitude_torques_Nm(base_state)
         # World → foot axes, the feet taken to point as the trunk does.
         cos_yaw, sin_yaw = np.cos(base_state.rpy_rad[2]), np.sin(base_state.rpy_rad[2])
