@@ -31,14 +31,23 @@ support:
    k = max(m h² ω² + m g h − k_a, 0) with ω = ``stance_rocking_rad_s``
    (:func:`attitude_stiffness_for_rocking_Nm_rad`): an ankle barely stiffer than
    the toppling m g h (JVRC-1's) otherwise lets the body rock slower than a step.
-3. **Stance ankle damping.** The whole body rocks about a stance ankle: with
-   the ankle's kp = 1e5 N·m/rad and the body's 75 kg·m² about it, that mode
-   (about 36 rad/s) has a damping ratio under 0.04 with the joint PD's
-   kv = 200 N·m·s/rad; kv cannot be raised in the PD, since the swing foot's
-   inertia (rotor included, about 0.15 kg·m²) bounds explicit damping to
-   kv < 2 I/Δt ≈ 300 N·m·s/rad. A loaded ankle adds s·k_a (θ̇_d − θ̇) on pitch
-   and roll, applied before the CoP bound (so the bound still holds), with
-   s = min(F_z / (m g), 1) the foot's load as a share of the weight. k_a is the
+3. **Stance ankle damping, on the body's rocking rate.** The whole body rocks
+   about a stance ankle: with the ankle's kp = 1e5 N·m/rad and the body's
+   75 kg·m² about it, that mode (about 36 rad/s) has a damping ratio under 0.04
+   with the joint PD's kv = 200 N·m·s/rad; kv cannot be raised in the PD, since
+   the swing foot's inertia (rotor included, about 0.15 kg·m²) bounds explicit
+   damping to kv < 2 I/Δt ≈ 300 N·m·s/rad. A loaded ankle adds s·k_a·σ·ω on
+   pitch and roll, ω the trunk's measured pitch (roll) rate in the foot's axes
+   (taken as the trunk's yaw) and σ the joint's axis sign, applied before the CoP
+   bound (so the bound still holds), with s = min(F_z / (m g), 1) the foot's load
+   as a share of the weight. With the foot flat and the leg stiff, the ankle
+   joint's rate error is −ω (the shank turns with the body, the foot not), so
+   this is the rocking mode's damping; but it does not feed the ankle joint's own
+   rate back, which on a foot the contact does not hold rigidly is the light
+   foot's: damping that rate by k_a (TALOS: 497 N·m·s/rad against a discrete
+   bound 2 I/Δt = 52 on its 0.026 kg·m² foot) rang the stance ankle pitch
+   at the control rate (its torque jumping 74 N·m rms from step to step) and
+   the stance load between 0 and 3 kN. k_a is the
    spec's constant, or (unset) derived from the inertia the loaded ankle drives,
    the body's m h² about it (h the CoM height above the ankle at the nominal
    stance): the inverted pendulum on the ankle spring, m h² θ̈ = −(k_p − m g h) θ,
@@ -56,7 +65,9 @@ support:
    the CoP bound): the two planted feet's heights are moved apart by the difference
    of their loads from the share the planned ZMP gives each, so that a landing foot
    that hovers a millimetre above the ground is lowered onto it. On iCub's walk the
-   front foot carried nothing through its double supports without it.
+   front foot carried nothing through its double supports without it. In single
+   support the stance foot's share is the whole load, so a swing foot that lands
+   early is raised by its load instead of being driven into the ground.
 
 What each term was worth on configs/hrp1_walk.yaml (24 steps each; smallest depth of
 the measured ZMP inside the support polygon over single support, paper_pd's gains):
@@ -361,7 +372,6 @@ class WalkStabiliser(Controller):
         )  # fmt: skip
         self._indices: list[tuple[int, int, int, int]] = []
         self._knees: list[int | None] = []
-        self._dq_ref = np.zeros((0, 0))
         self._vz_ref_m_s = np.zeros(0)
         self._dt_s = 0.0
 
@@ -405,7 +415,6 @@ class WalkStabiliser(Controller):
         if self.load_sharing is not None:
             self.load_sharing.reset(references.joint_names, dt_s)
         self._vz_ref_m_s = references.base_velocity_ref_in_world[:, 2]
-        self._dq_ref = references.dq_ref_rad_s
         self._dt_s = dt_s
         names = list(references.joint_names)
         self._indices = []
@@ -440,8 +449,10 @@ class WalkStabiliser(Controller):
         attitude = self._attitude_torques_Nm(base_state)
         # World → foot axes, the feet taken to point as the trunk does.
         cos_yaw, sin_yaw = np.cos(base_state.rpy_rad[2]), np.sin(base_state.rpy_rad[2])
-        k = min(round(t / self._dt_s), self._dq_ref.shape[0] - 1)
-        rate_error = self._dq_ref[k] - dq
+        k = min(round(t / self._dt_s), self._vz_ref_m_s.shape[0] - 1)
+        # The body's rocking rate [rad/s] about the feet's (roll, pitch) axes.
+        rate_x, rate_y = base_state.angular_velocity_in_world[:2]
+        rocking_rad_s = (cos_yaw * rate_x + sin_yaw * rate_y, -sin_yaw * rate_x + cos_yaw * rate_y)
         # The body's heave error [m/s]: planned less measured vertical velocity of the base.
         heave_error_m_s = float(self._vz_ref_m_s[k] - base_state.linear_velocity_in_world[2])
         legs = zip(self.legs, self.soles, self._indices, self._knees, loads, readings, strict=True)
@@ -453,7 +464,7 @@ class WalkStabiliser(Controller):
                 fx, fy = reading.horizontal_force_in_world_N
                 force_in_foot_N = (cos_yaw * fx + sin_yaw * fy, -sin_yaw * fx + cos_yaw * fy)
                 self._stance_leg(
-                    tau, joints, leg.axis_signs, sole, load_N, share, attitude, rate_error,
+                    tau, joints, leg.axis_signs, sole, load_N, share, attitude, rocking_rad_s,
                     force_in_foot_N, reading.ankle_height_m,
                 )  # fmt: skip
         return tau
@@ -486,21 +497,23 @@ class WalkStabiliser(Controller):
         load_N: float,
         share: float,
         attitude_Nm: FloatArray,
-        rate_error_rad_s: FloatArray,
+        rocking_rad_s: tuple[float, float],
         force_in_foot_N: tuple[float, float],
         ankle_height_m: float,
     ) -> None:
         """Damp and clip a loaded leg's ankles; add its share of the attitude feedback.
 
-        The damping acts in joint coordinates; the CoP bound and the attitude
-        feedback about the body's +x / +y, turned into joint torques by the axis signs.
+        The damping acts on the body's (roll, pitch) rocking rate ``rocking_rad_s``
+        in [rad/s] about the foot's +x / +y, as do the CoP bound and the attitude
+        feedback, turned into joint torques by the axis signs.
         """
         hip_roll, hip_pitch, ankle_pitch, ankle_roll = joints
         hip_roll_sign, hip_pitch_sign, ankle_pitch_sign, ankle_roll_sign = axis_signs
         carried = min(load_N / self.body.weight_N, 1.0)
         kv_pitch, kv_roll = self.stance_ankle_kv_Nms_rad
-        pitch_Nm = tau[ankle_pitch] + carried * kv_pitch * rate_error_rad_s[ankle_pitch]
-        roll_Nm = tau[ankle_roll] + carried * kv_roll * rate_error_rad_s[ankle_roll]
+        # The ankle joint's rate error of a flat foot under a rigid leg rocking at ω.
+        pitch_Nm = tau[ankle_pitch] + carried * kv_pitch * ankle_pitch_sign * rocking_rad_s[1]
+        roll_Nm = tau[ankle_roll] + carried * kv_roll * ankle_roll_sign * rocking_rad_s[0]
         pitch_about_y_Nm, roll_about_x_Nm = cop_bounded_ankle_torques(
             ankle_pitch_sign * pitch_Nm,
             ankle_roll_sign * roll_Nm,

@@ -140,21 +140,51 @@ def test_trunk_attitude_feedback_goes_to_the_loaded_hips_by_load_share():
     assert tau[0] == pytest.approx(roll_Nm * 1000 / 1030, abs=1e-12) and tau[4] == 0.0
 
 
-def test_stance_ankle_damping_then_the_cop_bound():
+def test_stance_ankle_damping_on_the_body_rate_then_the_cop_bound():
     settings = WalkStabiliserSettings(stance_ankle_kv_Nms_rad=1e3, attitude_kp_Nm_rad=0.0)
     stabiliser = _stabiliser(np.zeros(8), settings)
-    dq = np.zeros(8)
-    dq[2], dq[3] = -0.02, 0.5  # left ankle pitch and roll rates [rad/s], references 0
     weight_N = 117.0 * 9.81
-    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(weight_N, 0))
-    # Pitch: 1e3 · 0.02 = 20 N·m, inside ±0.10·mg; roll: −500 N·m clipped to −0.05·mg.
+    # The body rocks forward at 0.02 rad/s and rolls at −0.5 rad/s over the left foot.
+    base = _base(rate=(-0.5, 0.02))
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), base, _contacts(weight_N, 0))
+    # Pitch: 1e3 · 0.02 = 20 N·m (toes down, pushing the shank back), inside ±0.10·mg;
+    # roll: 1e3 · −0.5 = −500 N·m clipped to −0.05·mg.
     np.testing.assert_allclose(tau[2:4], [20.0, -0.05 * weight_N], atol=1e-9)
     np.testing.assert_array_equal(tau[6:], [0.0, 0.0])
     # Half the weight on the foot: half the damping (10 N·m); above the weight, all of it.
-    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(0.5 * weight_N, 0))
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), base, _contacts(0.5 * weight_N, 0))
     assert tau[2] == pytest.approx(10.0, abs=1e-9)
-    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(3.0 * weight_N, 0))
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), base, _contacts(3.0 * weight_N, 0))
     assert tau[2] == pytest.approx(20.0, abs=1e-9)
+
+
+def test_stance_ankle_damping_ignores_the_ankle_joints_own_rate():
+    # The foot rattling under a body at rest (ankle rates 3 and −2 rad/s): no damping,
+    # so the light foot's rate is never fed back (its explicit bound 2 I / Δt is far below
+    # the loaded-ankle damping).
+    settings = WalkStabiliserSettings(stance_ankle_kv_Nms_rad=1e3, attitude_kp_Nm_rad=0.0)
+    stabiliser = _stabiliser(np.zeros(8), settings)
+    dq = np.zeros(8)
+    dq[2], dq[3] = 3.0, -2.0
+    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(117.0 * 9.81, 0))
+    np.testing.assert_array_equal(tau, np.zeros(8))
+
+
+def test_stance_ankle_damping_takes_the_rate_in_the_foots_axes():
+    # Trunk (and feet) yawed +90°: the world's −x is the foot's +y, so a world roll rate
+    # of −0.02 rad/s is a pitch rate of +0.02 about the foot's axis: 20 N·m on the
+    # ankle pitch, nothing on its roll (tolerance: round-off of cos 90°).
+    settings = WalkStabiliserSettings(stance_ankle_kv_Nms_rad=1e3, attitude_kp_Nm_rad=0.0)
+    stabiliser = _stabiliser(np.zeros(8), settings)
+    base = BaseState(
+        position_in_world=np.zeros(3),
+        orientation_xyzw=np.array([0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)]),
+        rpy_rad=np.array([0.0, 0.0, np.pi / 2]),
+        linear_velocity_in_world=np.zeros(3),
+        angular_velocity_in_world=np.array([-0.02, 0.0, 0.0]),
+    )
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), base, _contacts(117.0 * 9.81, 0))
+    np.testing.assert_allclose(tau[2:4], [20.0, 0.0], atol=1e-12)
 
 
 def test_loaded_ankle_damping_on_a_hand_case():
@@ -179,9 +209,8 @@ def test_derived_stance_ankle_damping_is_used_when_none_is_given():
     stabiliser = _stabiliser(np.zeros(8), WalkStabiliserSettings(attitude_kp_Nm_rad=0.0))
     kv = loaded_ankle_damping_Nms_rad(1e5, 117.0, 9.81, 0.7, 0.2)
     assert stabiliser.stance_ankle_kv_Nms_rad == pytest.approx((kv, kv), rel=1e-12)
-    dq = np.zeros(8)
-    dq[2] = -0.01  # rad/s
-    tau = stabiliser.torques(0.0, np.zeros(8), dq, _base(), _contacts(117.0 * 9.81, 0))
+    base = _base(rate=(0.0, 0.01))  # rocking forward at 0.01 rad/s
+    tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), base, _contacts(117.0 * 9.81, 0))
     assert tau[2] == pytest.approx(0.01 * kv, rel=1e-12)
 
 
@@ -280,6 +309,21 @@ def test_a_flipped_joint_axis_gets_the_mirrored_joint_torque():
     # The other leg and the unflipped ankle pitch are untouched.
     np.testing.assert_array_equal(flipped[:4], plain[:4])
     assert flipped[6] == plain[6] == 0.0
+
+
+def test_a_flipped_ankle_roll_gets_the_rocking_damping_mirrored():
+    # Right foot alone at the weight, the body rolling at 0.02 rad/s, damping 1e3:
+    # 20 N·m about +x, which an ankle roll turning about −x gives as joint torque −20.
+    settings = WalkStabiliserSettings(attitude_kp_Nm_rad=0.0, stance_ankle_kv_Nms_rad=1e3)
+    contacts = _contacts(0.0, 117.0 * 9.81)
+    refs = JointReferences.constant(JOINTS, np.zeros(8), (0.0, 0.0, 0.7), 0.01, 1e-3)
+    rolls = []
+    for legs in (LEGS, (LEGS[0], _flipped())):
+        stabiliser = WalkStabiliser(_Constant(np.zeros(8)), legs, SOLES, BODY, settings)
+        stabiliser.reset(refs, 1e-3)
+        tau = stabiliser.torques(0.0, np.zeros(8), np.zeros(8), _base(rate=(0.02, 0.0)), contacts)
+        rolls.append(tau[7])
+    assert rolls == pytest.approx([20.0, -20.0], abs=1e-12)
 
 
 def test_each_foot_has_its_own_off_centre_sole():
