@@ -58,7 +58,7 @@ from .walking.load_sharing import (
     FootLift,
     LoadSharePlan,
     LoadSharing,
-    double_support_left_share,
+    planned_left_share,
 )
 
 __all__ = [
@@ -292,7 +292,8 @@ def load_sharing(
 ) -> LoadSharing | None:
     """The double support's load sharing (:mod:`.walking.load_sharing`) for the inputs' walk.
 
-    The planned share comes from the pattern's ZMP between its feet, each leg's
+    The planned share comes from the pattern's ZMP between its feet in double
+    support and is the stance foot's whole in single support, each leg's
     lift from :func:`sole_lift_rad_m` and its PD stiffness, the leg's stiffness
     along its length from the knee (k_p / r², ``body``; 0 without a knee lever).
     None for a pattern that plans no ZMP: it gives no share to follow.
@@ -300,7 +301,7 @@ def load_sharing(
     pattern = inputs.pattern
     if pattern.zmp_reference_in_world is None:
         return None
-    share = double_support_left_share(
+    share = planned_left_share(
         pattern.left_foot_position_in_world[:, :2],
         pattern.right_foot_position_in_world[:, :2],
         pattern.zmp_reference_in_world[:, :2],

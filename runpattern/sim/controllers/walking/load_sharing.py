@@ -1,4 +1,4 @@
-"""Load sharing between two planted feet: foot-force difference control in double support.
+"""Load sharing between the feet: foot-force difference control, double support and landing.
 
 The walking pattern plans its ZMP to travel from the rear foot to the front one
 during each double support, so the two feet share the vertical load in the ratio
@@ -35,8 +35,17 @@ keep that time constant at least :data:`MIN_TIME_CONSTANT_STEPS` control steps
 stabiliser's CoP bound: added after it, the ankles' share tipped HRP1's feet
 onto their edges and drove them off the ground in its first double support.
 
-Outside double support z relaxes to zero: in single support the swing foot
-carries nothing and the stance foot everything, so there is nothing to share.
+In single support the plan gives the stance foot the whole load (s = 1 in left
+support, 0 in right support), so ż = −2 f_swing / D − z / T: a swing foot that
+touches the ground before its planned touchdown, or stays loaded after its
+planned lift-off, is raised (and the stance foot lowered by as much) at
+2 f_swing / D, while a swing foot off the ground leaves z to relax to zero.
+Why: TALOS's swing foot, 0.6 mm lower than planned 30-40 ms before its
+touchdown, struck the ground at 0.1 m/s (the plan's 0.06 m/s) while its stiff
+leg (9.3e6 N/m along its length, a static deflection of m g / k = 0.1 mm under
+the 90 kg body) still drove it down, and threw the whole body off the ground
+(both feet unloaded for 11-131 ms). Where no foot is planned on the ground
+z relaxes to zero.
 """
 
 from __future__ import annotations
@@ -58,6 +67,7 @@ __all__ = [
     "LoadSharing",
     "double_support_left_share",
     "load_sharing_damping_Ns_m",
+    "planned_left_share",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -115,6 +125,33 @@ def double_support_left_share(
     return np.where(both & (length_sq > 0.0), share, np.nan)
 
 
+def planned_left_share(
+    left_foot_xy_m: FloatArray,
+    right_foot_xy_m: FloatArray,
+    zmp_xy_m: FloatArray,
+    contact_left: NDArray[np.bool_],
+    contact_right: NDArray[np.bool_],
+) -> FloatArray:
+    """The left foot's planned share of the load in every phase, per sample.
+
+    In double support :func:`double_support_left_share`; in single support the
+    stance foot carries all of it (1 in left support, 0 in right support); NaN where
+    no foot is planned on the ground.
+
+    Args:
+        left_foot_xy_m: Planned left sole positions (N, 2) in [m], world.
+        right_foot_xy_m: Planned right sole positions (N, 2) in [m], world.
+        zmp_xy_m: Planned ZMP (N, 2) in [m], world.
+        contact_left: Planned contact of the left foot (N,).
+        contact_right: Planned contact of the right foot (N,).
+    """
+    left = np.asarray(contact_left, dtype=bool)
+    right = np.asarray(contact_right, dtype=bool)
+    share = double_support_left_share(left_foot_xy_m, right_foot_xy_m, zmp_xy_m, left, right)
+    share = np.where(left & ~right, 1.0, share)
+    return np.where(right & ~left, 0.0, share)
+
+
 @dataclass(frozen=True)
 class LoadSharePlan:
     """The left foot's planned load share on a uniform time grid.
@@ -122,7 +159,8 @@ class LoadSharePlan:
     Attributes:
         start_s: Time of the first sample in [s].
         period_s: Sample period in [s], > 0.
-        left_share: The share (N,) in [0, 1] in double support, NaN elsewhere.
+        left_share: The share (N,) in [0, 1]; NaN where the feet share nothing
+            (:func:`planned_left_share`: no foot planned on the ground).
     """
 
     start_s: float
@@ -130,7 +168,7 @@ class LoadSharePlan:
     left_share: FloatArray
 
     def share_at(self, time_s: float) -> float:
-        """The share at the sample nearest ``time_s`` (clamped to the grid); NaN: single support."""
+        """The share at the sample nearest ``time_s`` (clamped to the grid); NaN: none."""
         k = round((time_s - self.start_s) / self.period_s)
         return float(self.left_share[min(max(k, 0), self.left_share.shape[0] - 1)])
 

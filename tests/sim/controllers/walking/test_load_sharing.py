@@ -25,6 +25,7 @@ from runpattern.sim.controllers.walking.load_sharing import (
     LoadSharing,
     double_support_left_share,
     load_sharing_damping_Ns_m,
+    planned_left_share,
 )
 from runpattern.spec import SimSpec
 
@@ -89,11 +90,42 @@ def test_loads_in_their_planned_ratio_leave_the_feet_alone():
     np.testing.assert_array_equal(tau, np.zeros(len(JOINTS)))
 
 
-def test_outside_double_support_the_difference_relaxes_with_its_time_constant():
+def test_in_single_support_the_stance_foot_has_the_whole_share():
+    left = np.zeros((4, 2))
+    right = np.tile([0.2, -0.1], (4, 1))
+    zmp = np.tile([0.1, -0.05], (4, 1))  # midway between the feet
+    contact_left = np.array([1, 1, 0, 0], bool)
+    contact_right = np.array([1, 0, 1, 0], bool)
+    share = planned_left_share(left, right, zmp, contact_left, contact_right)
+    # Double support: the ZMP's place (midway, 0.5); left support 1; right support 0;
+    # no foot planned down: NaN.
+    np.testing.assert_allclose(share[:3], [0.5, 1.0, 0.0], atol=1e-12)
+    assert np.isnan(share[3])
+
+
+def test_a_swing_foot_landing_early_is_raised_by_its_load():
+    # Left support (share 1): the right swing foot touches with 200 N, the left carries
+    # 800 N. ż = ((800 − 200) − (2·1 − 1)(1000)) / D = −400 / D = −2 · 200 / D.
+    sharing = _sharing(1.0)
+    tau = np.zeros(len(JOINTS))
+    sharing.add_torques(0.0, (800.0, 200.0), tau)
+    z_m = -2.0 * 200.0 / sharing.damping_Ns_m * DT_S
+    assert sharing.height_difference_m == pytest.approx(z_m, abs=1e-15)
+    # The right sole is raised by −z / 2 > 0, the left lowered by z / 2 (round-off).
+    np.testing.assert_allclose(tau[3:], np.array(LIFT_STIFFNESS) * -0.5 * z_m, atol=1e-12)
+    np.testing.assert_allclose(tau[:3], np.array(LIFT_STIFFNESS) * 0.5 * z_m, atol=1e-12)
+    # A swing foot off the ground leaves the stance foot's load out of it: z only relaxes.
+    sharing = _sharing(1.0)
+    sharing.height_difference_m = 0.01
+    sharing.add_torques(0.0, (1000.0, 0.0), np.zeros(len(JOINTS)))
+    assert sharing.height_difference_m == pytest.approx(0.01 * (1.0 - DT_S / 0.2), abs=1e-15)
+
+
+def test_with_no_foot_planned_down_the_difference_relaxes_with_its_time_constant():
     sharing = _sharing(np.nan)
     sharing.height_difference_m = 0.01
     tau = np.zeros(len(JOINTS))
-    # Single support, whatever the loads: z ← z (1 − dt / T), T = 0.2 s.
+    # No share (no foot planned on the ground), whatever the loads: z ← z (1 − dt / T).
     sharing.add_torques(0.0, (WEIGHT_N, 0.0), tau)
     assert sharing.height_difference_m == pytest.approx(0.01 * (1.0 - DT_S / 0.2), abs=1e-15)
 
