@@ -4,7 +4,7 @@
 # its own sole. The step period is the 0.6 s of the other walks scaled to G1's leg as
 # its run's timing (docs/robots.md): 0.6 x sqrt(0.637/0.72) = 0.564 s, a 0.254 m step.
 # com_height: its nominal stance's CoM height at l0 = 0.56 m (robots/g1/robot.yaml).
-# It falls at 3.47 s, after 5 steps (docs/robots.md, Walking).
+# It walks with the CoP margin below (docs/robots.md, Walking, "Sixth pass").
 gravity: 9.81              # [m/s^2]
 robot: ../robots/g1/robot.yaml  # relative to this file
 gait:
@@ -30,3 +30,10 @@ sim:
   # the body over a loaded ankle (docs/robots.md, Walking). The attitude damping acts
   # between the light pelvis and the thigh, bounded like the hips' own kv (as JVRC-1).
   walk_attitude_kv: 50.0   # [N·m·s/rad]
+  # CoP margin 8 mm instead of the default 20 mm: G1's sole is 66 mm wide, and 20 mm
+  # left the stance ankle roll 13 mm of CoP either side (4.3 N·m at its 330 N); the
+  # stance ankle roll yielded and the body rolled out over the stance foot. Measured
+  # (runpattern simulate configs/g1_walk.yaml --set sim.walk_cop_margin=M): M = 0 /
+  # 0.006 / 0.008 / 0.010 / 0.013 m walk (0.41-0.43 m/s, no fall), 0.015 / 0.017 /
+  # 0.020 fall at 5.25 / 5.11 / 4.24 s; 0.008 sits inside the window.
+  walk_cop_margin: 0.008   # [m]

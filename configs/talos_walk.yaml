@@ -30,7 +30,8 @@ sim:
   # h = 0.764 m) at full load, damping ratio 0.2.
   # Stiff stance joints, as configs/hrp1_walk.yaml, within each joint's discrete
   # bound and the coupled one (`simulate` refuses kv = 200 at hips and knees:
-  # lambda_max(dt M^-1 Kv) = 3.3 > 2). It walks, but hops (docs/robots.md).
+  # lambda_max(dt M^-1 Kv) = 3.3 > 2). With the stabiliser's defaults (heave damping,
+  # load sharing) it walks without leaving the ground (docs/robots.md, "Sixth pass").
   gains:
     hip_yaw: {kp: 20000.0, kv: 20.0}
     hip_roll: {kp: 100000.0, kv: 50.0}
@@ -42,12 +43,3 @@ sim:
   # its damping acts between the pelvis and the thigh, bounded like the hips' own kv.
   walk_attitude_kp: 2000.0  # [N·m/rad]
   walk_attitude_kv: 100.0    # [N·m·s/rad]
-  # No heave damping on the loaded knees (the derived one, damping ratio 0.2, is
-  # 1202 N·m per m/s): TALOS's hopping walk stays up without it but falls with it
-  # (zeta 0.05 / 0.1 / 0.2 / 0.5: 11.2 / 12.6 / 16.9 / 9.2 s; docs/robots.md).
-  walk_heave_damping_ratio: 0.0
-  # No load sharing in double support either (the default's 0.05 m/s: 75 steps with
-  # bounces, 0.399 m/s, heading peak 19.1 deg, under the 0.4 m/s the walk must make;
-  # 0.01 m/s: 0.460 m/s, 17.5 deg; off: 0.411 m/s, 11.1 deg). TALOS's walk hops and
-  # is sensitive to any change (docs/robots.md, Walking).
-  walk_load_sharing_speed: 0.0
