@@ -41,18 +41,19 @@ support:
    (taken as the trunk's yaw) and σ the joint's axis sign, applied before the CoP
    bound (so the bound still holds), with s = min(F_z / (m g), 1) the foot's load
    as a share of the weight. With the foot flat and the leg stiff, the ankle
-   joint's rate error is −ω (the shank turns with the body, the foot not), so
-   this is the rocking mode's damping; but it does not feed the ankle joint's own
-   rate back, which on a foot the contact does not hold rigidly is the light
-   foot's: damping that rate by k_a (TALOS: 497 N·m·s/rad against a discrete
-   bound 2 I/Δt = 52 on its 0.026 kg·m² foot) rang the stance ankle pitch
-   at the control rate (its torque jumping 74 N·m rms from step to step) and
-   the stance load between 0 and 3 kN. k_a is the
-   spec's constant, or (unset) derived from the inertia the loaded ankle drives,
-   the body's m h² about it (h the CoM height above the ankle at the nominal
-   stance): the inverted pendulum on the ankle spring, m h² θ̈ = −(k_p − m g h) θ,
-   gets the damping ratio ζ = ``stance_ankle_damping_ratio`` from
-   k_a = 2 ζ √((k_p − m g h) m h²) (:func:`loaded_ankle_damping_Nms_rad`).
+   joint turns at −σ ω (the shank turns with the body, the foot not), a rate
+   error of σ ω against the upright plan, so this is the rocking mode's
+   damping; but it does not feed the ankle joint's own rate back, which on a
+   foot the contact does not hold rigidly is the light foot's: damping that
+   rate by k_a (TALOS: 497 N·m·s/rad against a discrete bound 2 I/Δt = 52 on
+   its 0.026 kg·m² foot) rang the stance ankle pitch at the control rate (its
+   torque jumping 129 N·m rms from step to step) and the stance load (676 N
+   rms from step to step). k_a is the spec's constant, or (unset) derived from
+   the inertia the loaded ankle drives, the body's m h² about it (h the CoM
+   height above the ankle at the nominal stance): the inverted pendulum on the
+   ankle spring, m h² θ̈ = −(k_p − m g h) θ, gets the damping ratio
+   ζ = ``stance_ankle_damping_ratio`` from k_a = 2 ζ √((k_p − m g h) m h²)
+   (:func:`loaded_ankle_damping_Nms_rad`).
 4. **Heave damping on the stance knees.** The body bounces on its loaded knees'
    springs, k_p / r² along the leg (r = ∂l/∂θ_knee of the hip-to-ankle length l);
    a loaded knee adds τ = r s c (v_z,ref − v_z), v_z the base's measured vertical
