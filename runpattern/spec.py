@@ -382,8 +382,8 @@ class SimSpec(_StrictModel):
         _WALK.load_sharing_speed_m_s,
         ge=0.0,
         le=MAX_LOAD_SHARING_SPEED_M_S,
-        description="stabilised walk: speed at which double support lowers a planted foot "
-        "that carries none of its planned load [m/s] (0: load sharing off)",
+        description="stabilised walk: load sharing between the feet, the speed at which a "
+        "foot short of its planned load is lowered [m/s] (0: off)",
     )
 
     def to_settings(self) -> SimulationSettings:

@@ -40,8 +40,8 @@ SHORT_RUN_S = 1.1
 #: of walking, 2 s standing.
 SHORT_WALK_STEPS = 6
 #: Least share of the short walk's double-support samples in which both feet carry the
-#: 20 N contact threshold: measured 62 % with the load sharing, 37 % without it (and
-#: without it the walk fell at 5.25 s).
+#: 20 N contact threshold: measured 64 % with the load sharing, 35 % without it (and
+#: without it the walk fell at 6.32 s).
 MIN_DOUBLE_SUPPORT_LOADED = 0.5
 #: Largest trunk tilt in [rad] allowed while standing (1°; on the derived gains the
 #: trunk had pitched 10° back by 0.42 s).
