@@ -145,9 +145,13 @@ class ArmSwingTable:
         """Tabulate :meth:`ArmSwing.swing_angles_rad` over ARM_REACH_FRACTION of the reach."""
         u = arm.wrist_in_body - arm.point_in_body
         across = u - arm.axis_in_body * (arm.axis_in_body @ u)
-        radius = float(np.linalg.norm(across))
-        # Reachable while |d + a| ≤ radius, a the x part of the wrist's lever.
+        # Reachable while |d + a| ≤ the x extent of the wrist's circle, hypot(a, b) of
+        # swing_angles_rad: the lever's length times the share of x across the axis
+        # (the lever's length alone for an axis across x; for a tilted one, Romeo's
+        # shoulder pitch with x share 0.42, the lever's length reached past it).
         a = float(across[0])
+        axis_x = float(arm.axis_in_body[0])
+        radius = float(np.linalg.norm(across)) * float(np.sqrt(1.0 - axis_x * axis_x))
         grid = np.linspace(
             -ARM_REACH_FRACTION * radius - a, ARM_REACH_FRACTION * radius - a, ARM_TABLE_SIZE
         )

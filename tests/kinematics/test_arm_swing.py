@@ -67,3 +67,37 @@ def test_tabulated_rate_is_the_derivative_of_eq_24(hrp1: RobotModel) -> None:
         # Interpolated gradient of a 401-point table: within 1 % of the derivative [rad/m].
         assert table.rate_rad_per_m(x) == pytest.approx((ahead - behind) / (2 * step_m), rel=1e-2)
     assert table.rate_rad_per_m(10.0) == 0.0
+
+
+def test_table_of_a_tilted_swing_axis_stays_within_its_reach() -> None:
+    """A shoulder-pitch axis turned about z (Romeo's: 0.42 rad off y) moves the wrist's x
+    over less than the lever's length: the table spans 95 % of that x extent, and its
+    angles put the wrist where it says (Rodrigues' rotation, to 1e-9 m)."""
+    from runpattern.kinematics.arm_swing import ARM_REACH_FRACTION, ArmSwingTable
+
+    tilt_rad = 0.42
+    axis = np.array([np.sin(tilt_rad), np.cos(tilt_rad), 0.0])
+    shoulder = np.array([0.0, 0.2, 0.4])  # [m]
+    wrist = shoulder + np.array([0.03, 0.08, -0.38])  # hanging, a little forward [m]
+    arm = ArmSwing("left", "left_arm", 0, 1.6, axis, shoulder, wrist)
+    table = ArmSwingTable.from_arm(arm)  # raised ReachError when spanning the lever
+
+    def wrist_x_m(angle_rad: float) -> float:
+        u = wrist - shoulder
+        c, s = np.cos(angle_rad), np.sin(angle_rad)
+        turned = u * c + np.cross(axis, u) * s + axis * (axis @ u) * (1.0 - c)
+        return float((shoulder + turned)[0])
+
+    # The wrist's x over a full turn: its half-range is the x reach [m].
+    sweep_m = [wrist_x_m(angle) for angle in np.linspace(-np.pi, np.pi, 20001)]
+    reach_m = (max(sweep_m) - min(sweep_m)) / 2.0
+    centre_m = (max(sweep_m) + min(sweep_m)) / 2.0 - wrist[0]
+    assert reach_m < 0.98 * np.linalg.norm(wrist - shoulder)  # the tilt costs reach
+    assert table.displacement_m[-1] - centre_m == pytest.approx(
+        ARM_REACH_FRACTION * reach_m, rel=1e-6
+    )
+    assert centre_m - table.displacement_m[0] == pytest.approx(
+        ARM_REACH_FRACTION * reach_m, rel=1e-6
+    )
+    for d, angle in zip(table.displacement_m[::50], table.angle_rad_table[::50], strict=True):
+        assert wrist_x_m(angle - arm.nominal_angle_rad) - wrist[0] == pytest.approx(d, abs=1e-9)
