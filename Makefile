@@ -38,7 +38,7 @@ run: $(STAMP)  ## The paper's reproduction: solve, simulate run and walk, report
 # Robots nobody tuned for: each runs (stabilised) and walks with only its robot.yaml
 # and specs; reports go to reports/<robot>/ (the walk is the report's baseline).
 # A run or walk that falls keeps its log and the report says so (--allow-fallen).
-THIRD_PARTY_ROBOTS := talos jvrc1 icub g1
+THIRD_PARTY_ROBOTS := talos jvrc1 icub g1 romeo
 
 run-robots: $(STAMP)  ## Run, walk and report each third-party robot into reports/<robot>/
 	@for robot in $(THIRD_PARTY_ROBOTS); do \
