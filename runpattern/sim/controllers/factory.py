@@ -40,7 +40,7 @@ from runpattern.robot.gains import (
     derive_gains,
     nominal_stance_configuration,
 )
-from runpattern.robot.model import RobotModel
+from runpattern.robot.model import BASE_NV, RobotModel
 from runpattern.robot.roles import RoleTable
 from runpattern.robot.sole import SoleRectangle as RobotSole
 from runpattern.robot.sole import sole_rectangles
@@ -334,10 +334,6 @@ def sole_lift_rad_m(robot: RobotModel, roles: RoleTable, side: str) -> dict[str,
     lift = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
     rates, *_ = np.linalg.lstsq(jacobian[:, columns], lift, rcond=None)
     return {name: float(rate) for name, rate in zip(description.joint_names, rates, strict=True)}
-
-
-#: Size of the free-flyer's velocity (linear, angular) in pinocchio's v.
-BASE_NV = 6
 
 
 def walk_stance_body(

@@ -10,7 +10,7 @@ from pydantic import ValidationError
 
 from runpattern.errors import SimulationError
 from runpattern.robot.gains import nominal_stance_configuration
-from runpattern.robot.model import RobotModel
+from runpattern.robot.model import BASE_NQ, RobotModel
 from runpattern.robot.roles import find_joint_roles
 from runpattern.sim.backend import BaseState, ContactReading, FootContacts, SoleRectangle
 from runpattern.sim.controllers.base import Controller, JointReferences
@@ -169,11 +169,10 @@ def test_the_stabiliser_adds_the_torques_before_its_cop_bound():
     body = StanceBody(100.0, 9.81, 0.7, (1e4, 1e4))
     settings = Settings(attitude_kp_Nm_rad=0.0, attitude_kv_Nms_rad=0.0, cop_margin_m=0.09)
     sharing = _sharing(0.5)
-    sharing.height_difference_m = 10.0  # a huge ankle torque: the bound must clip it
     stabiliser = WalkStabiliser(_Zero(), legs, (sole, sole), body, settings, sharing)
     refs = JointReferences.constant(joints, np.zeros(len(joints)), (0.0, 0.0, 0.7), 0.01, DT_S)
     stabiliser.reset(refs, DT_S)
-    sharing.height_difference_m = 10.0
+    sharing.height_difference_m = 10.0  # a huge ankle torque: the bound must clip it
     state = BaseState(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), np.zeros(3), np.zeros(3),
                       np.zeros(3))  # fmt: skip
     contacts = FootContacts(ContactReading(500.0, True), ContactReading(500.0, True))
@@ -193,7 +192,7 @@ def test_sole_lift_rates_raise_the_sole_straight_up_without_turning_it(robot_dir
         rates = sole_lift_rad_m(robot, roles, leg.side)
         moved = q.copy()
         for name, rate in rates.items():
-            moved[7 + robot.joint_index(name)] += step_m * rate
+            moved[BASE_NQ + robot.joint_index(name)] += step_m * rate
         before = robot.frame_pose(q, leg.sole.name)
         after = robot.frame_pose(moved, leg.sole.name)
         # Tolerance 1e-9 m and 1e-7 rad: second order in the 1e-5 m step.
